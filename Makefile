@@ -1,0 +1,31 @@
+# Two commands do everything on a fresh Debian machine with python3:
+#   make demo   set up, then write "Hello World, UR5e!" on the sphere; pictures land in out/
+#   make test   set up, then run the whole test suite, notebooks included
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# Offscreen rendering through Mesa's EGL, on the CPU.
+export MUJOCO_GL ?= egl
+export PYOPENGL_PLATFORM ?= egl
+
+.PHONY: setup demo test clean
+
+setup: $(STAMP)
+
+$(STAMP): environment.txt pyproject.toml
+	bash .ci/system-packages
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --disable-pip-version-check -r environment.txt
+	$(BIN)/pip install --quiet --disable-pip-version-check --no-deps -e .
+	touch $(STAMP)
+
+demo: setup
+	$(BIN)/robowriter run sphere_text --out out
+
+test: setup
+	$(BIN)/python -m pytest tests notebooks --nbval-lax -p no:cacheprovider
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -1,0 +1,26 @@
+"""robowriter_dmc: a UR5e writes with a pen, on a sheet and on a sphere, in dm_control.
+
+Importing the package registers the "robowriter" domain with `dm_control.suite`.
+The planning layers (glyphs, layout, geometry, surfaces, timing, plan, ik)
+are plain numpy and import without MuJoCo.
+"""
+
+try:
+  import dm_control as _dm_control  # noqa: F401
+except ImportError:  # planning-only use: no simulator installed
+  _suite = None
+  ALL_TASKS = ()
+else:
+  from robowriter_dmc import suite as _suite
+  ALL_TASKS = _suite.ALL_TASKS
+  _suite.register_with_dm_control()
+
+
+def load(task_name, task_kwargs=None, environment_kwargs=None):
+  """Returns the environment of one of `ALL_TASKS`; see `robowriter_dmc.suite.load`."""
+  if _suite is None:
+    raise ImportError("robowriter_dmc.load needs dm_control: pip install -r environment.txt")
+  return _suite.load(task_name, task_kwargs, environment_kwargs)
+
+
+__all__ = ["ALL_TASKS", "load"]

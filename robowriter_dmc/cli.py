@@ -1,0 +1,100 @@
+"""The `robowriter` command line: list the tasks, or run one and export its results.
+
+    robowriter tasks
+    robowriter run sphere_text --text "Hello" --out out/
+"""
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+import tqdm
+
+from robowriter_dmc import export
+from robowriter_dmc import render
+from robowriter_dmc import report
+from robowriter_dmc import suite
+
+
+def _parse(argv):
+  parser = argparse.ArgumentParser(prog="robowriter", description=__doc__.splitlines()[0])
+  commands = parser.add_subparsers(dest="command", required=True)
+  commands.add_parser("tasks", help="list the tasks")
+  run = commands.add_parser("run", help="run one task to its end and export the results")
+  run.add_argument("task", help=f"one of {', '.join(suite.ALL_TASKS)}")
+  run.add_argument("--text", help="what to write (the *_text tasks)")
+  run.add_argument("--name", help="the Chinese name (the *_name tasks)")
+  run.add_argument("--pinyin", help="the pinyin (the *_name tasks)")
+  run.add_argument("--student-id", help="the student ID (the *_name tasks)")
+  run.add_argument("--radius", type=float, help="sphere radius, m (sphere tasks)")
+  run.add_argument("--convex", action="store_true", help="write on the outside of the ball")
+  run.add_argument("--timing", help="time law (default: the task's)")
+  run.add_argument("--out", default="out", help="folder for the results (default: out)")
+  run.add_argument("--cameras", default="top_down,overview",
+                   help="comma-separated cameras to take pictures with (default: top_down,overview)")
+  run.add_argument("--width", type=int, default=1280)
+  run.add_argument("--height", type=int, default=960)
+  run.add_argument("--quiet", action="store_true", help="no progress bar")
+  return parser.parse_args(argv)
+
+
+def _task_kwargs(args):
+  keys = dict(text=args.text, name=args.name, pinyin=args.pinyin, student_id=args.student_id,
+              radius=args.radius, timing=args.timing, convex=args.convex or None)
+  return {k: v for k, v in keys.items() if v is not None}
+
+
+def run_episode(env, progress=True):
+  """Steps `env` with zero actions (the built-in controller) to its end; returns wall seconds."""
+  timestep = env.reset()
+  zero = np.zeros(env.action_spec().shape)
+  steps = int(np.ceil(env.task.plan.duration_s / env.control_timestep()))
+  started = time.perf_counter()
+  with tqdm.tqdm(total=steps, unit="step", disable=not progress, leave=False,
+                   mininterval=1.0) as bar:
+    while not timestep.last():
+      timestep = env.step(zero)
+      bar.update(1)
+  return time.perf_counter() - started
+
+
+def main(argv=None):
+  args = _parse(sys.argv[1:] if argv is None else argv)
+  if args.command == "tasks":
+    for name in suite.ALL_TASKS:
+      print(f"{name:12s} {suite.SUITE[name].__doc__.splitlines()[0]}")
+    return 0
+  cameras = [c.strip() for c in args.cameras.split(",") if c.strip()]
+  try:
+    env = suite.load(args.task, task_kwargs=_task_kwargs(args))
+    model = env.physics.model
+    known = [model.id2name(i, "camera") for i in range(model.ncam)]
+    unknown = [c for c in cameras if c not in known]
+    if unknown or not cameras:
+      raise ValueError(f"unknown camera(s) {unknown}; the cameras are {', '.join(known)}")
+  except (ValueError, TypeError) as error:
+    print(f"robowriter: {error}", file=sys.stderr)
+    return 2
+  wall = run_episode(env, progress=not args.quiet)
+  figures = report.evaluate(env.task, wall_time_s=wall)
+  stem = os.path.join(args.out, args.task)
+  written = []
+  for number, camera in enumerate(cameras):
+    path = f"{stem}.png" if number == 0 else f"{stem}_{camera}.png"
+    export.save_image(render.render_task(env, camera, args.width, args.height), path)
+    written.append(path)
+  export.plot_paper(env.task, stem + "_paper.png")
+  export.save_json(dict(task=args.task, task_kwargs=_task_kwargs(args), **figures),
+                   stem + "_report.json")
+  written += [stem + "_paper.png", stem + "_report.json"]
+  print(f"{args.task}: wrote {', '.join(written)}")
+  print(f"  simulated {figures['simulated_time_s']:.1f} s in {wall:.1f} s wall; pen down: "
+        f"{figures['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "
+        f"{figures['pen_down_line_error_rms_mm']:.3f} mm RMS from the planned line")
+  return 0
+
+
+if __name__ == "__main__":
+  sys.exit(main())

@@ -1,0 +1,1 @@
+"""Composer entities of the writing scene: arm, pen, table, sphere cap, arena."""

@@ -1,0 +1,59 @@
+"""The written part of a sphere: a thin spherical cap, generated as a mesh.
+
+A sphere of 1.3 m radius would swallow the robot, so the scene shows only the
+cap over the writing area, a shell `thickness_m` thick on the far side of the
+written face.
+"""
+
+from dm_control import composer
+from dm_control import mjcf
+import numpy as np
+
+from robowriter_dmc import assets
+
+# Vertices along x and y: at 1.3 m radius a 25 mm grid sags 60 um between
+# vertices, far below what a picture shows.
+_GRID = (41, 25)
+
+
+def cap_mesh(surface, bounds, thickness_m, grid=_GRID):
+  """Vertices (V, 3) and triangles (F, 3) of a closed shell under a surface patch.
+
+  Args:
+    surface: a `surfaces.Sphere` (anything with `project` and `normal`).
+    bounds: (x_min, y_min, x_max, y_max) of the patch, metres.
+    thickness_m: shell thickness, away from the written side.
+    grid: vertices along x and y.
+  """
+  nx, ny = grid
+  x, y = np.meshgrid(np.linspace(bounds[0], bounds[2], nx), np.linspace(bounds[1], bounds[3], ny))
+  top = surface.project(np.column_stack([x.ravel(), y.ravel()]))
+  bottom = top - thickness_m * surface.normal(top)
+  vertices = np.concatenate([top, bottom])
+  index = np.arange(nx * ny).reshape(ny, nx)
+  a, b, c, d = index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]
+  quads = np.stack([a, b, c, d], axis=-1).reshape(-1, 4)
+  top_faces = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+  bottom_faces = top_faces[:, ::-1] + nx * ny
+  rim = np.concatenate([index[0, :], index[1:, -1], index[-1, -2::-1], index[-2:0:-1, 0]])
+  rim_next = np.roll(rim, -1)
+  side_faces = np.concatenate([np.stack([rim, rim + nx * ny, rim_next], axis=1),
+                               np.stack([rim_next, rim + nx * ny, rim_next + nx * ny], axis=1)])
+  return vertices, np.concatenate([top_faces, bottom_faces, side_faces])
+
+
+class SphereCap(composer.Entity):
+  """A visual spherical cap over the writing area."""
+
+  def _build(self, surface, bounds, thickness_m=0.004, name="sphere_cap"):
+    self._mjcf_root = mjcf.from_path(assets.xml_path("sphere_cap.xml"))
+    self._mjcf_root.model = name
+    vertices, faces = cap_mesh(surface, bounds, thickness_m)
+    mesh = self._mjcf_root.asset.add("mesh", name="cap", vertex=vertices.ravel(),
+                                     face=faces.ravel())
+    self._mjcf_root.find("body", "sphere_cap").add(
+        "geom", name="cap", type="mesh", mesh=mesh, material="surface")
+
+  @property
+  def mjcf_model(self):
+    return self._mjcf_root

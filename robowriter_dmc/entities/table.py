@@ -1,0 +1,36 @@
+"""A desk with a sheet of paper, from `xml/table.xml`, the paper's top at the writing height."""
+
+from dm_control import composer
+from dm_control import mjcf
+
+from robowriter_dmc import assets
+
+
+# The desk top reaches this far beyond the paper on every side.
+_DESK_BORDER_M = 0.06
+
+
+class Table(composer.Entity):
+  """A desk with a sheet of paper whose top face is the plane z = `height_m`.
+
+  Args:
+    height_m: height of the paper's top face, metres.
+    paper_bounds: (x_min, y_min, x_max, y_max) of the paper, metres.
+  """
+
+  def _build(self, height_m, paper_bounds, name="table"):
+    self._mjcf_root = mjcf.from_path(assets.xml_path("table.xml"))
+    self._mjcf_root.model = name
+    self._mjcf_root.find("body", "table").pos = (0.0, 0.0, height_m)
+    x_min, y_min, x_max, y_max = paper_bounds
+    centre, half = ((x_min + x_max) / 2, (y_min + y_max) / 2), ((x_max - x_min) / 2, (y_max - y_min) / 2)
+    paper = self._mjcf_root.find("geom", "paper")
+    paper.pos = (*centre, paper.pos[2])
+    paper.size = (*half, paper.size[2])
+    top = self._mjcf_root.find("geom", "top")
+    top.pos = (*centre, top.pos[2])
+    top.size = (half[0] + _DESK_BORDER_M, half[1] + _DESK_BORDER_M, top.size[2])
+
+  @property
+  def mjcf_model(self):
+    return self._mjcf_root

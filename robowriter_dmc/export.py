@@ -1,0 +1,73 @@
+"""Files for grading: pictures, the paper view and the report.
+
+Every file appears whole or not at all: it is written under a temporary name
+in the same folder and renamed into place.
+"""
+
+import contextlib
+import json
+import os
+import tempfile
+
+import imageio.v3 as iio
+import matplotlib
+matplotlib.use("Agg")
+from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
+import numpy as np  # noqa: E402
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+  """Yields a temporary path; on success it is renamed to `path`, on error removed."""
+  folder = os.path.dirname(os.path.abspath(path))
+  os.makedirs(folder, exist_ok=True)
+  suffix = os.path.splitext(path)[1]
+  handle, temporary = tempfile.mkstemp(dir=folder, prefix=".partial-", suffix=suffix)
+  os.close(handle)
+  try:
+    yield temporary
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes it private
+    os.replace(temporary, path)
+  except BaseException:
+    if os.path.exists(temporary):
+      os.remove(temporary)
+    raise
+
+
+def save_image(image, path):
+  """Writes an (H, W, 3) uint8 array as PNG (or any format imageio knows by suffix)."""
+  with atomic_path(path) as temporary:
+    iio.imwrite(temporary, np.asarray(image), extension=os.path.splitext(path)[1])
+
+
+def save_json(data, path):
+  """Writes `data` as indented UTF-8 JSON."""
+  with atomic_path(path) as temporary:
+    with open(temporary, "w", encoding="utf-8") as f:
+      json.dump(data, f, indent=2, ensure_ascii=False)
+      f.write("\n")
+
+
+def plot_paper(task, path, title=None):
+  """Draws the ink seen from above, over the planned strokes and the area, to `path`."""
+  figure, axes = plt.subplots(figsize=(10, 5.6), dpi=120)
+  area = task.area
+  axes.add_patch(plt.Rectangle((area.x_min_m, area.y_min_m), area.x_max_m - area.x_min_m,
+                               area.y_max_m - area.y_min_m, fill=False, lw=1, ec="0.6", ls="--"))
+  axes.add_patch(plt.Circle((0, 0), area.min_base_distance_m, color="0.9", zorder=0))
+  for polyline in task.plan_polylines():
+    axes.plot(polyline[:, 0], polyline[:, 1], color="0.8", lw=4, solid_capstyle="round")
+  for polyline in task.ink_polylines():
+    axes.plot(polyline[:, 0], polyline[:, 1], color="#141a73", lw=1.4, solid_capstyle="round")
+  axes.set_aspect("equal")
+  axes.set_xlim(area.x_min_m - 0.03, area.x_max_m + 0.03)
+  axes.set_ylim(area.y_min_m - 0.03, area.y_max_m + 0.03)
+  axes.set_xlabel("x (m)")
+  axes.set_ylabel("y (m)")
+  axes.set_title(title or "ink (dark) over the planned strokes (grey), seen from above")
+  figure.tight_layout()
+  with atomic_path(path) as temporary:
+    figure.savefig(temporary, format=os.path.splitext(path)[1][1:] or "png")
+  plt.close(figure)

@@ -1,0 +1,126 @@
+"""Differential inverse kinematics: damped least squares with null-space posture.
+
+One step maps the arm's state and Jacobians to joint velocities (rad/s) that
+move the pen tip toward its target; docs/ik.md derives it. Pure numpy: the
+caller computes positions and Jacobians (from MuJoCo, or anything else).
+
+    e   = [v* + K_p (p* - p) ;  P K_a (a x a*)]       task-space velocity
+    J   = [J_p ; P J_r]                                 P = I - a a^T
+    J#  = J^T (J J^T + lambda^2 I)^-1                   damped least squares
+    dq  = J# e + (I - J+ J) K_n (q_rest - q)            plus posture in the null space
+
+The null-space projector uses the undamped pseudo-inverse J+: with the damped
+one, (I - J# J) leaks lambda^2 (J J^T + lambda^2 I)^-1 J of the posture motion
+into the tip, while I - J+ J is an exact projector, so the posture task never
+moves the tip. The axis rows (present when an axis target is given) align the pen axis a
+with a* and leave the spin about the pen free for the posture task.
+"""
+
+import dataclasses
+
+import numpy as np
+
+# The course brief's rest pose: elbow up, wrist down, pen over the writing area.
+REST_POSE = np.array([-1.57, -1.57, 1.57, -1.57, -1.57, 0.0])
+# Singular values below this fraction of the largest count as zero when the
+# null space is formed.
+_NULL_SPACE_RCOND = 1e-6
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DifferentialIK:
+  """Parameters of the damped-least-squares step.
+
+  Attributes:
+    damping: lambda of damped least squares (the course brief: 0.1).
+    position_gain_per_s: K_p, rate at which a tip position error is closed.
+    axis_gain_per_s: K_a, rate at which a pen-axis error is closed.
+    posture_gain_per_s: K_n, pull toward `rest_pose` in the null space.
+    rest_pose: (6,) joint angles the posture task pulls toward, rad.
+  """
+  damping: float = 0.1
+  position_gain_per_s: float = 500.0
+  axis_gain_per_s: float = 100.0
+  posture_gain_per_s: float = 1.0
+  rest_pose: np.ndarray = dataclasses.field(default_factory=lambda: REST_POSE.copy())
+
+  def __post_init__(self):
+    if not self.damping >= 0:
+      raise ValueError(f"damping must be >= 0, got {self.damping}")
+
+  def joint_velocity(self, q, tip_pos, jac_pos, target_pos, target_vel=None,
+                     tip_axis=None, jac_rot=None, target_axis=None):
+    """Joint velocities for one control step.
+
+    Args:
+      q: (n,) joint angles, rad.
+      tip_pos: (3,) tip position, m.
+      jac_pos: (3, n) positional Jacobian of the tip.
+      target_pos: (3,) where the tip should be, m.
+      target_vel: (3,) the target's velocity, m/s (fed forward), or None.
+      tip_axis, jac_rot, target_axis: the pen axis (3,), the rotational
+        Jacobian (3, n) and the desired axis (3,); all or none.
+
+    Returns:
+      (n,) joint velocities, rad/s.
+    """
+    error = self.position_gain_per_s * (np.asarray(target_pos) - tip_pos)
+    if target_vel is not None:
+      error = error + target_vel
+    jacobian = jac_pos
+    if target_axis is not None:
+      free_spin = np.eye(3) - np.outer(tip_axis, tip_axis)
+      jacobian = np.vstack([jac_pos, free_spin @ jac_rot])
+      error = np.concatenate(
+          [error, free_spin @ (self.axis_gain_per_s * np.cross(tip_axis, target_axis))])
+    rows = jacobian.shape[0]
+    pinv = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + self.damping**2 * np.eye(rows),
+                                        np.eye(rows))
+    null = np.eye(len(q)) - np.linalg.pinv(jacobian, rcond=_NULL_SPACE_RCOND) @ jacobian
+    return pinv @ error + null @ (self.posture_gain_per_s * (self.rest_pose - q))
+
+
+def solve(kinematics, q_init, target_pos, target_axis=None, rest_pose=None,
+          iterations=500, tolerance_m=1e-7):
+  """Joint angles that put the tip at a target, near the rest pose.
+
+  Iterates the same step as the controller, with gains that close the error
+  in one step and light damping, until the tip is within `tolerance_m`.
+
+  Args:
+    kinematics: function q -> (tip_pos, jac_pos, tip_axis, jac_rot).
+    q_init: (n,) starting guess, rad.
+    target_pos: (3,) tip target, m.
+    target_axis: (3,) pen-axis target, or None for position only.
+    rest_pose: posture to stay near; `REST_POSE` if None.
+    iterations: most steps to take.
+    tolerance_m: position error at which to stop.
+
+  Returns:
+    (n,) joint angles.
+
+  Raises:
+    ValueError: if the target is not reached (outside the workspace).
+  """
+  rest_pose = REST_POSE if rest_pose is None else np.asarray(rest_pose)
+  # First settle the posture in the null space; damping then leaves a tiny
+  # residual (of order lambda^2), which a few steps without posture remove.
+  settle = DifferentialIK(damping=1e-3, position_gain_per_s=1.0, axis_gain_per_s=1.0,
+                          posture_gain_per_s=0.2, rest_pose=rest_pose)
+  polish = dataclasses.replace(settle, posture_gain_per_s=0.0)
+  step, q = settle, np.array(q_init, dtype=float)
+  for _ in range(iterations):
+    tip_pos, jac_pos, tip_axis, jac_rot = kinematics(q)
+    position_error = np.linalg.norm(target_pos - tip_pos)
+    if step is polish and position_error < tolerance_m:
+      return q
+    dq = step.joint_velocity(q, tip_pos, jac_pos, target_pos, None, tip_axis, jac_rot,
+                             target_axis)
+    if step is settle and np.abs(dq).max() < 1e-9:
+      step = polish
+      continue
+    # Trust region: a full Newton step far from the solution can overshoot.
+    q = q + dq * min(1.0, 0.5 / max(np.abs(dq).max(), 1e-12))
+  raise ValueError(f"inverse kinematics found no pose within {tolerance_m} m of the target "
+                   f"{np.round(target_pos, 4).tolist()} (last error {position_error:.2e} m): "
+                   "is it inside the arm's workspace?")

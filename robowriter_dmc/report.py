@@ -1,0 +1,74 @@
+"""Grading figures for a writing episode, measured from the simulated pen tip.
+
+Everything here reads the task's per-step record (where the tip really was),
+never the plan's wishes, except to say how far the tip was from it.
+"""
+
+import numpy as np
+from scipy import spatial
+
+from robowriter_dmc import geometry
+from robowriter_dmc.entities import ur5e
+
+
+def distance_to_polylines(points, polylines):
+  """(N,) distance from each point to the nearest segment of any polyline.
+
+  A k-d tree over the vertices finds each point's nearest vertex; the exact
+  distance is then the smaller one to the two segments that meet there. This
+  is exact when vertices are spaced closer than the distances measured (the
+  plan's 0.5 mm samples against sub-millimetre errors).
+  """
+  points = np.atleast_2d(points)
+  vertices = np.concatenate(polylines)
+  owner = np.concatenate([np.full(len(p), i) for i, p in enumerate(polylines)])
+  _, nearest = spatial.cKDTree(vertices).query(points)
+  best = np.linalg.norm(points - vertices[nearest], axis=1)
+  for offset in (-1, 1):
+    other = np.clip(nearest + offset, 0, len(vertices) - 1)
+    same = owner[other] == owner[nearest]
+    a, b = vertices[np.minimum(nearest, other)], vertices[np.maximum(nearest, other)]
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", points - a, ab) / np.maximum((ab**2).sum(1), 1e-30), 0, 1)
+    d = np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
+    best = np.where(same, np.minimum(best, d), best)
+  return best
+
+
+def evaluate(task, wall_time_s=None):
+  """The figures of one finished (or running) episode, as a JSON-ready dict.
+
+  Args:
+    task: a `WritingTask` after (part of) an episode.
+    wall_time_s: the wall-clock time the episode took, if measured.
+  """
+  record = task.tip_record()
+  pen_down = record["pen_down"] > 0.5
+  tip = record["tip"][pen_down]
+  surface_error = np.abs(record["surface_distance"][pen_down])
+  line_error = distance_to_polylines(tip, task.plan_polylines())
+  ink = task.ink_polylines()
+  ink_points = np.concatenate(ink) if ink else np.zeros((0, 3))
+  sim_time = float(record["time"][-1]) if len(record["time"]) else 0.0
+  figures = {
+      "text": task.text,
+      "simulated_time_s": sim_time,
+      "plan_duration_s": task.plan.duration_s,
+      "steps": int(len(record["time"])),
+      "pen_down_surface_error_max_mm": 1e3 * float(surface_error.max(initial=0.0)),
+      "pen_down_line_error_rms_mm": 1e3 * float(np.sqrt(np.mean(line_error**2))),
+      "pen_down_line_error_max_mm": 1e3 * float(line_error.max(initial=0.0)),
+      "joint_speed_max_radps": float(np.abs(record["joint_vel"]).max(initial=0.0)),
+      "ink_polylines": len(ink),
+      "planned_strokes": len(task.plan_polylines()),
+      "ink_length_m": float(sum(geometry.polyline_length(p) for p in ink)),
+      "planned_length_m": float(sum(geometry.polyline_length(p) for p in task.plan_polylines())),
+      "ink_inside_area": bool(task.area.contains(ink_points[:, :2]).all()),
+      "ink_min_base_distance_m": float(np.linalg.norm(ink_points[:, :2], axis=1).min(initial=np.inf)),
+      "end_pose_error_rad": float(np.abs(record["joint_pos"][-1] - ur5e.START_POSE).max())
+                            if len(record["time"]) else None,
+  }
+  if wall_time_s is not None:
+    figures["wall_time_s"] = float(wall_time_s)
+    figures["real_time_factor"] = sim_time / wall_time_s if wall_time_s > 0 else None
+  return figures

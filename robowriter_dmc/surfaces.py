@@ -1,0 +1,84 @@
+"""Writing surfaces: where a point of the flat layout lands in space.
+
+Each surface maps layout points (x, y) straight down onto itself, the course
+brief's orthographic projection, and measures how far a point is above it.
+"""
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class Plane:
+  """The horizontal plane z = `height_m`, written on from above."""
+  height_m: float = 0.10
+
+  def project(self, xy):
+    """(N, 3) points of the plane under the (N, 2) layout points `xy`."""
+    xy = np.atleast_2d(np.asarray(xy, dtype=float))
+    return np.column_stack([xy, np.full(len(xy), self.height_m)])
+
+  def normal(self, points):
+    """(N, 3) unit normals at the points, pointing to the pen's side."""
+    return np.tile([0.0, 0.0, 1.0], (len(np.atleast_2d(points)), 1))
+
+  def signed_distance(self, points):
+    """(N,) metres above the surface (negative below it) of (N, 3) points."""
+    return np.atleast_2d(points)[:, 2] - self.height_m
+
+
+@dataclasses.dataclass(frozen=True)
+class Sphere:
+  """A sphere written on from above: the inside of a bowl, or a ball's top.
+
+  Attributes:
+    centre: (x, y, z) of the sphere's centre, metres.
+    radius_m: its radius.
+    convex: False writes on the inside (concave, the brief's
+      z = C_z - sqrt(R^2 - r^2)); True on the outside, z = C_z + sqrt(...).
+  """
+  centre: tuple
+  radius_m: float = 1.3
+  convex: bool = False
+
+  def __post_init__(self):
+    if not self.radius_m > 0:
+      raise ValueError(f"radius must be positive, got {self.radius_m}")
+
+  @classmethod
+  def through(cls, point, radius_m=1.3, convex=False):
+    """The sphere whose vertical axis passes through `point` = (x, y, z),
+    with the written side of the surface at that point."""
+    x, y, z = point
+    return cls(centre=(x, y, z - radius_m if convex else z + radius_m),
+               radius_m=radius_m, convex=convex)
+
+  @property
+  def _side(self):
+    return 1.0 if self.convex else -1.0
+
+  def project(self, xy):
+    """(N, 3) points of the surface under the (N, 2) layout points `xy`.
+
+    Raises:
+      ValueError: if a point lies farther than the radius from the axis.
+    """
+    xy = np.atleast_2d(np.asarray(xy, dtype=float))
+    c = np.asarray(self.centre, dtype=float)
+    r_squared = ((xy - c[:2])**2).sum(axis=1)
+    if np.any(r_squared > self.radius_m**2):
+      raise ValueError(f"points up to {np.sqrt(r_squared.max()):.3f} m from the sphere's axis "
+                       f"cannot be projected on a sphere of radius {self.radius_m} m")
+    z = c[2] + self._side * np.sqrt(self.radius_m**2 - r_squared)
+    return np.column_stack([xy, z])
+
+  def normal(self, points):
+    """(N, 3) unit normals at the points, pointing to the pen's side."""
+    offset = np.atleast_2d(points) - np.asarray(self.centre, dtype=float)
+    return self._side * offset / np.linalg.norm(offset, axis=1, keepdims=True)
+
+  def signed_distance(self, points):
+    """(N,) metres from the surface of (N, 3) points, positive on the pen's side."""
+    distance = np.linalg.norm(np.atleast_2d(points) - np.asarray(self.centre, dtype=float), axis=1)
+    return self._side * (distance - self.radius_m)

@@ -1,0 +1,1 @@
+"""Composer tasks: writing on a surface, and what they record of the pen tip."""

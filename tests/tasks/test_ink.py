@@ -1,0 +1,35 @@
+"""Ink comes from where the tip was, never from the plan."""
+
+import numpy as np
+
+from robowriter_dmc.tasks import ink
+
+_SHEET = (-1.0, -1.0, 1.0, 1.0)
+
+
+def test_ink_only_where_the_tip_touched():
+  tip = np.column_stack([np.linspace(0, 0.9, 10), np.zeros(10), np.zeros(10)])
+  distance = np.array([0.0, 0.0005, -0.0009, 0.002, 0.0, 0.0, 0.05, 0.0, -0.0011, 0.001])
+  runs = ink.ink_polylines(tip, distance, _SHEET)
+  assert [len(r) for r in runs] == [3, 2, 1, 1]
+  np.testing.assert_array_equal(runs[1], tip[4:6])
+
+
+def test_no_ink_off_the_sheet_even_on_the_surface():
+  tip = np.array([[0.5, 0.5, 0.0], [1.5, 0.5, 0.0], [0.5, 0.5, 0.0]])
+  runs = ink.ink_polylines(tip, np.zeros(3), _SHEET)
+  assert len(runs) == 2
+
+
+def test_recorder_grows_and_returns_copies():
+  recorder = ink.TipRecorder()
+  for k in range(5000):  # past the initial capacity
+    recorder.append(time=k * 0.002, tip=[k, 0, 0], target=[0, 0, 0], pen_down=1.0, move=0,
+                    surface_distance=0.0, pen_axis=[0, 0, -1], joint_pos=np.zeros(6), joint_vel=np.zeros(6))
+  arrays = recorder.arrays()
+  assert len(recorder) == 5000 and arrays["tip"].shape == (5000, 3)
+  assert arrays["time"].shape == (5000,) and arrays["tip"][-1, 0] == 4999
+  arrays["tip"][:] = 0
+  assert recorder.arrays()["tip"][-1, 0] == 4999
+  recorder.clear()
+  assert len(recorder) == 0

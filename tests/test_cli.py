@@ -1,0 +1,51 @@
+"""The command line, on real files in a temporary folder."""
+
+import json
+
+import imageio.v3 as iio
+import pytest
+
+from robowriter_dmc import cli
+from robowriter_dmc import export
+
+
+def test_run_writes_the_picture_the_paper_and_the_report(tmp_path, capsys):
+  code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(tmp_path), "--quiet",
+                   "--width", "320", "--height", "240"])
+  assert code == 0
+  picture = iio.imread(tmp_path / "plane_text.png")
+  assert picture.shape == (240, 320, 3) and picture.std() > 5  # not a blank frame
+  assert iio.imread(tmp_path / "plane_text_overview.png").shape == (240, 320, 3)
+  assert iio.imread(tmp_path / "plane_text_paper.png").ndim == 3
+  figures = json.loads((tmp_path / "plane_text_report.json").read_text())
+  assert figures["task"] == "plane_text" and figures["text"] == "Hi"
+  assert figures["ink_polylines"] == figures["planned_strokes"] == 5
+  assert figures["pen_down_surface_error_max_mm"] < 1.0
+  assert figures["wall_time_s"] > 0
+  assert not list(tmp_path.glob(".partial-*"))
+  assert "plane_text.png" in capsys.readouterr().out
+
+
+def test_bad_input_is_a_message_and_no_files(tmp_path, capsys):
+  assert cli.main(["run", "plane_text", "--text", "☃", "--out", str(tmp_path)]) == 2
+  assert "'☃'" in capsys.readouterr().err
+  assert cli.main(["run", "plane_poem", "--out", str(tmp_path)]) == 2
+  assert "plane_name" in capsys.readouterr().err
+  assert cli.main(["run", "plane_text", "--cameras", "selfie", "--out", str(tmp_path)]) == 2
+  assert "top_down" in capsys.readouterr().err
+  assert not list(tmp_path.iterdir())
+
+
+def test_tasks_lists_the_four_tasks(capsys):
+  assert cli.main(["tasks"]) == 0
+  out = capsys.readouterr().out
+  assert all(name in out for name in ("plane_name", "plane_text", "sphere_name", "sphere_text"))
+
+
+def test_a_failed_write_leaves_nothing_behind(tmp_path):
+  target = tmp_path / "report.json"
+  with pytest.raises(TypeError):
+    export.save_json({"not json": object()}, str(target))
+  assert not list(tmp_path.iterdir())
+  export.save_json({"ok": 1}, str(target))
+  assert json.loads(target.read_text()) == {"ok": 1}

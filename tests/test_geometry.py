@@ -1,0 +1,67 @@
+"""Bezier evaluation and equidistant resampling."""
+
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+import numpy as np
+import pytest
+
+from robowriter_dmc import geometry
+
+_coords = st.floats(-1.0, 1.0, allow_nan=False, width=64)
+
+
+def _controls(degree):
+  return hnp.arrays(np.float64, (degree + 1, 2), elements=_coords)
+
+
+@given(st.integers(1, 3).flatmap(_controls))
+def test_bezier_starts_and_ends_at_its_end_control_points(controls):
+  ends = geometry.bezier(controls, [0.0, 1.0])
+  np.testing.assert_allclose(ends, controls[[0, -1]], atol=1e-12)
+
+
+def test_quadratic_bezier_is_the_brief_formula():
+  p0, p1, p2 = np.array([0.0, 0.0]), np.array([1.0, 2.0]), np.array([3.0, 0.0])
+  t = np.linspace(0, 1, 11)[:, None]
+  expected = (1 - t)**2 * p0 + 2 * (1 - t) * t * p1 + t**2 * p2
+  np.testing.assert_allclose(geometry.bezier(np.stack([p0, p1, p2]), t[:, 0]), expected)
+
+
+@given(st.integers(1, 3).flatmap(_controls), st.floats(1e-3, 0.2))
+def test_sampled_segment_never_steps_further_than_the_step(controls, step):
+  points = geometry.sample_segment(controls, step)
+  np.testing.assert_allclose(points[[0, -1]], controls[[0, -1]], atol=1e-9)
+  spacing = np.linalg.norm(np.diff(points, axis=0), axis=1)
+  assert spacing.max() <= step * (1 + 1e-6)
+  dense = geometry.bezier(controls, np.linspace(0, 1, 20001))
+  count = int(np.ceil(geometry.polyline_length(dense) / step - 1e-6))
+  assert len(points) - 1 in (count, count + 1)
+
+
+def test_sampled_curve_is_equidistant_along_its_length():
+  arc = np.array([[0.0, 0.0], [0.02, 0.03], [0.05, 0.0]])  # a glyph-sized quadratic
+  points = geometry.sample_segment(arc, 0.0005)
+  spacing = np.linalg.norm(np.diff(points, axis=0), axis=1)
+  assert spacing.max() <= 0.0005
+  np.testing.assert_allclose(spacing, spacing.mean(), rtol=1e-3)
+
+
+def test_resample_keeps_length_and_ends():
+  line = np.array([[0, 0], [1, 0], [1, 0], [3, 0]], dtype=float)  # a repeated vertex too
+  points = geometry.resample(line, 0.3)
+  assert len(points) == 11  # 3 m in ceil(3 / 0.3) = 10 equal steps
+  np.testing.assert_allclose(points[[0, -1]], line[[0, -1]])
+  np.testing.assert_allclose(np.diff(points[:, 0]), 0.3)
+
+
+def test_resample_rejects_a_non_positive_step():
+  with pytest.raises(ValueError, match="step"):
+    geometry.resample(np.zeros((2, 2)), 0.0)
+
+
+def test_sample_stroke_joins_segments_once():
+  stroke = (np.array([[0, 0], [1, 0]], float), np.array([[1, 0], [1, 1]], float))
+  points = geometry.sample_stroke(stroke, 0.25)
+  assert len(points) == 9
+  assert not np.any(np.all(np.diff(points, axis=0) == 0, axis=1))

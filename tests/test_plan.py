@@ -1,0 +1,94 @@
+"""From a layout to timed pen-tip moves on a surface."""
+
+import numpy as np
+import pytest
+
+from robowriter_dmc import layout
+from robowriter_dmc import plan
+from robowriter_dmc import surfaces
+
+_SURFACES = {
+    "plane": surfaces.Plane(0.1),
+    "concave": surfaces.Sphere.through((0.0, 0.35, 0.1)),
+    "convex": surfaces.Sphere.through((0.0, 0.35, 0.1), convex=True),
+}
+
+
+@pytest.fixture(params=list(_SURFACES))
+def surface(request):
+  return _SURFACES[request.param]
+
+
+@pytest.fixture
+def moves(surface):
+  return plan.plan_strokes(layout.layout_text("Hi 李"), surface)
+
+
+def test_moves_join_end_to_start(moves):
+  for previous, move in zip(moves, moves[1:]):
+    np.testing.assert_allclose(move.start, previous.end, atol=1e-12)
+
+
+def test_pen_down_paths_lie_on_the_surface_sampled_finely(surface, moves):
+  down = [m for m in moves if m.pen_down]
+  assert down
+  for move in down:
+    np.testing.assert_allclose(surface.signed_distance(move.points), 0.0, atol=1e-9)
+    spacing = np.linalg.norm(np.diff(move.points[:, :2], axis=0), axis=1)
+    assert spacing.max() <= 0.0005 * (1 + 1e-9)
+
+
+def test_pen_up_travel_is_at_the_lift_height(surface, moves):
+  up = [m for m in moves if not m.pen_down]
+  travel = [m for m in up if np.ptp(m.points[:, 2]) < 0.02 and len(m.points) > 2]
+  assert travel
+  for move in travel:
+    np.testing.assert_allclose(move.points[:, 2] - surface.project(move.points[:, :2])[:, 2],
+                               0.05, atol=1e-12)
+  # The moves before and after a stroke are vertical: straight up and down.
+  for move in up:
+    if not np.allclose(move.start[:2], move.end[:2]):
+      continue
+    np.testing.assert_allclose(abs(move.end[2] - move.start[2]), 0.05, atol=1e-12)
+
+
+def test_every_minjerk_move_starts_and_ends_at_rest(moves):
+  for move in moves:
+    assert np.linalg.norm(move.at(0.0).tip_vel) == pytest.approx(0.0, abs=1e-12)
+    assert np.linalg.norm(move.at(move.duration_s).tip_vel) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_plan_at_walks_the_moves_continuously(moves):
+  whole = plan.Plan(moves)
+  t = np.arange(0.0, whole.duration_s, 0.002)
+  positions = np.array([whole.at(ti).tip_pos for ti in t])
+  assert np.linalg.norm(np.diff(positions, axis=0), axis=1).max() < 0.002 * 0.3  # < 0.3 m/s
+  np.testing.assert_allclose(whole.at(whole.duration_s + 10).tip_pos, moves[-1].end)
+
+
+def test_velocity_is_the_derivative_of_position(moves):
+  move = next(m for m in moves if m.pen_down and m.duration_s > 0.2)
+  t = np.linspace(0.01, move.duration_s - 0.01, 400)
+  positions = np.array([move.at(ti).tip_pos for ti in t])
+  velocities = np.array([move.at(ti).tip_vel for ti in t])
+  np.testing.assert_allclose(np.gradient(positions, t, axis=0)[1:-1], velocities[1:-1],
+                             atol=2e-3)
+
+
+def test_pen_down_polylines_are_one_per_stroke():
+  text = layout.layout_text("Hi 李")
+  whole = plan.Plan(plan.plan_strokes(text, _SURFACES["plane"]))
+  assert len(whole.pen_down_polylines()) == len(text.strokes)
+
+
+def test_joint_move_is_minjerk_between_the_poses():
+  move = plan.JointMove(np.zeros(6), np.ones(6), duration_s=2.0)
+  np.testing.assert_allclose(move.at(0.0).joint_pos, 0.0)
+  np.testing.assert_allclose(move.at(2.0).joint_pos, 1.0)
+  np.testing.assert_allclose(move.at(1.0).joint_vel, 1.875 / 2.0)
+  assert move.at(1.0).tip_pos is None and not move.at(1.0).pen_down
+
+
+def test_a_plan_needs_moves():
+  with pytest.raises(ValueError, match="at least one move"):
+    plan.Plan([])
