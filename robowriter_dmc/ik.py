@@ -73,11 +73,15 @@ class DifferentialIK:
       jacobian = np.vstack([jac_pos, free_spin @ jac_rot])
       error = np.concatenate(
           [error, free_spin @ (self.axis_gain_per_s * np.cross(tip_axis, target_axis))])
-    rows = jacobian.shape[0]
-    pinv = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + self.damping**2 * np.eye(rows),
-                                        np.eye(rows))
-    null = np.eye(len(q)) - np.linalg.pinv(jacobian, rcond=_NULL_SPACE_RCOND) @ jacobian
-    return pinv @ error + null @ (self.posture_gain_per_s * (self.rest_pose - q))
+    # One SVD, J = U S V^T, gives both inverses: the damped one,
+    # V diag(s / (s^2 + lambda^2)) U^T, and the exact null-space projector
+    # I - V_r V_r^T over the singular values above the cut-off.
+    u, singular, vt = np.linalg.svd(jacobian)
+    task = vt[:len(singular)].T @ (singular / (singular**2 + self.damping**2) * (u.T @ error))
+    rank = int(np.sum(singular > _NULL_SPACE_RCOND * singular[0]))
+    row_space = vt[:rank]
+    posture = self.posture_gain_per_s * (self.rest_pose - q)
+    return task + posture - row_space.T @ (row_space @ posture)
 
 
 def solve(kinematics, q_init, target_pos, target_axis=None, rest_pose=None,

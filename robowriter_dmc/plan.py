@@ -14,9 +14,6 @@ import numpy as np
 from robowriter_dmc import geometry
 from robowriter_dmc import timing as timing_lib
 
-TIMINGS = ("minjerk",)
-
-
 @dataclasses.dataclass(frozen=True)
 class PlanSample:
   """What the plan asks for at one instant.
@@ -39,7 +36,7 @@ class PlanSample:
 class PathMove:
   """The pen tip along an (N, 3) polyline, paced by a time law."""
   points: np.ndarray
-  law: timing_lib.MinJerk
+  law: timing_lib.MinJerk  # or any law with `duration_s` and `at(t) -> (s, ds/dt)`
   pen_down: bool
 
   def __post_init__(self):
@@ -115,31 +112,6 @@ class Plan:
     return polylines
 
 
-@dataclasses.dataclass(frozen=True)
-class MinJerkTiming:
-  """The course brief's timing: every segment starts and ends at rest.
-
-  Attributes:
-    pen_speed_mps: peak speed of a pen-down segment. 0.1 m/s writes the
-      brief's fixed content in well under its 180 s limit.
-    pen_accel_mps2: peak pen-down acceleration (AxiDraw's 1 m/s^2).
-    travel_speed_mps: peak pen-up speed.
-    travel_accel_mps2: peak pen-up acceleration (AxiDraw's 1.5 m/s^2).
-    min_move_s: shortest move, so tiny segments are not jerked through.
-  """
-  pen_speed_mps: float = 0.1
-  pen_accel_mps2: float = 1.0
-  travel_speed_mps: float = 0.25
-  travel_accel_mps2: float = 1.5
-  min_move_s: float = 0.1
-
-  def law(self, length, pen_down):
-    speed, accel = ((self.pen_speed_mps, self.pen_accel_mps2) if pen_down else
-                    (self.travel_speed_mps, self.travel_accel_mps2))
-    duration = timing_lib.minjerk_duration(length, speed, accel, self.min_move_s)
-    return timing_lib.MinJerk(length=length, duration_s=duration)
-
-
 def _path_move(points, timing, pen_down):
   return PathMove(points=points, law=timing.law(geometry.polyline_length(points), pen_down),
                   pen_down=pen_down)
@@ -156,7 +128,7 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
   Args:
     layout: a `layout.Layout`.
     surface: a surface from `surfaces`.
-    timing: a `MinJerkTiming`; its defaults if None.
+    timing: a `timing.MinJerkTiming`; its defaults if None.
     lift_m: pen-up height above the surface, metres.
     step_m: sampling step along every path, metres.
 
@@ -164,7 +136,7 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
     The `PathMove`s from above the first stroke's start to above the last
     stroke's end.
   """
-  timing = timing or MinJerkTiming()
+  timing = timing or timing_lib.MinJerkTiming()
   if not lift_m > 0 or not step_m > 0:
     raise ValueError(f"lift_m and step_m must be positive, got {lift_m}, {step_m}")
   up = np.array([0.0, 0.0, lift_m])

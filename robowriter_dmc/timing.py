@@ -63,3 +63,32 @@ class MinJerk:
     """(s, ds/dt) at time t seconds from the start (clamped to the ends)."""
     u, du, _ = minjerk(t / self.duration_s)
     return self.length * u, self.length * du / self.duration_s
+
+
+@dataclasses.dataclass(frozen=True)
+class MinJerkTiming:
+  """The course brief's timing: every segment starts and ends at rest.
+
+  Attributes:
+    pen_speed_mps: peak speed of a pen-down segment. 0.1 m/s writes the
+      brief's fixed content in well under its 180 s limit.
+    pen_accel_mps2: peak pen-down acceleration (AxiDraw's 1 m/s^2).
+    travel_speed_mps: peak pen-up speed.
+    travel_accel_mps2: peak pen-up acceleration (AxiDraw's 1.5 m/s^2).
+    min_move_s: shortest move, so tiny segments are not jerked through.
+  """
+  pen_speed_mps: float = 0.1
+  pen_accel_mps2: float = 1.0
+  travel_speed_mps: float = 0.25
+  travel_accel_mps2: float = 1.5
+  min_move_s: float = 0.1
+
+  def law(self, length, pen_down):
+    """The `MinJerk` law of one move of `length` metres, pen down or up."""
+    speed, accel = ((self.pen_speed_mps, self.pen_accel_mps2) if pen_down else
+                    (self.travel_speed_mps, self.travel_accel_mps2))
+    return MinJerk(length=length, duration_s=minjerk_duration(length, speed, accel, self.min_move_s))
+
+
+# The time laws a task can be asked for by name (task_kwarg `timing`).
+TIMINGS = {"minjerk": MinJerkTiming}

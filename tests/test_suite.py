@@ -40,13 +40,16 @@ def test_specs_match_observations(task_name):
   assert timestep.observation["pen_down"].shape == (1,)
 
 
-def test_scene_has_named_cameras_and_every_element_named():
-  env = robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi"})
+@pytest.mark.parametrize("task_name", ["plane_text", "sphere_text"])
+def test_scene_has_named_cameras_and_every_element_named(task_name):
+  env = robowriter_dmc.load(task_name, task_kwargs={"text": "Hi"})
   model = env.physics.model
   names = {model.id2name(i, "camera") for i in range(model.ncam)}
   assert {"top_down", "overview"} <= names
   for kind, count in (("body", model.nbody), ("geom", model.ngeom), ("joint", model.njnt),
-                      ("site", model.nsite), ("actuator", model.nu)):
+                      ("site", model.nsite), ("actuator", model.nu), ("camera", model.ncam),
+                      ("light", model.nlight), ("material", model.nmat),
+                      ("texture", model.ntex), ("mesh", model.nmesh)):
     for i in range(1 if kind == "body" else 0, count):  # body 0 is the world
       assert model.id2name(i, kind), f"unnamed {kind} {i}"
 

@@ -20,6 +20,7 @@ from robowriter_dmc import ik as ik_lib
 from robowriter_dmc import layout as layout_lib
 from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import surfaces
+from robowriter_dmc import timing as timing_lib
 from robowriter_dmc.entities import arena as arena_lib
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
@@ -44,6 +45,7 @@ _REWARD_BOUND_M = 1e-3
 _REWARD_MARGIN_M = 5e-3
 # The paper or the cap reaches this far beyond the writing area.
 _SHEET_BORDER_M = 0.02
+# After the plan ends, time allowed to come to rest within the time limit.
 _SETTLE_S = 2.0
 
 
@@ -54,7 +56,7 @@ class WritingTask(composer.Task):
     text: what to write; "\\n" starts a new line.
     surface: a `surfaces.Plane` or `surfaces.Sphere`.
     area: the `layout.WritingArea`; the course brief's by default.
-    timing: name of the time law, one of `plan.TIMINGS`.
+    timing: name of the time law, one of `timing.TIMINGS`.
     lift_m: pen-up height above the surface, metres.
     damping: damped-least-squares lambda of the IK.
 
@@ -64,13 +66,13 @@ class WritingTask(composer.Task):
   """
 
   def __init__(self, text, surface, area=None, timing="minjerk", lift_m=0.05, damping=0.1):
-    if timing not in plan_lib.TIMINGS:
-      raise ValueError(f"timing must be one of {plan_lib.TIMINGS}, got {timing!r}")
+    if timing not in timing_lib.TIMINGS:
+      raise ValueError(f"timing must be one of {tuple(timing_lib.TIMINGS)}, got {timing!r}")
     self._area = area or layout_lib.WritingArea()
     self._surface = surface
     self._text = text
     self._layout = layout_lib.layout_text(text, self._area)
-    self._strokes = plan_lib.plan_strokes(self._layout, surface, plan_lib.MinJerkTiming(),
+    self._strokes = plan_lib.plan_strokes(self._layout, surface, timing_lib.TIMINGS[timing](),
                                           lift_m=lift_m)
     self._ik = ik_lib.DifferentialIK(damping=damping)
 
@@ -130,12 +132,12 @@ class WritingTask(composer.Task):
       self._bound_physics = physics
     self._recorder.clear()
     self._done = False
-    self._update_target(physics, 0.0)
+    self._update_target(0.0)
 
   def before_step(self, physics, action, random_state):
     data = physics.data.ptr
     kin = self._kinematics
-    sample = self._update_target(physics, data.time + self.control_timestep)
+    sample = self._update_target(data.time + self.control_timestep)
     if sample.joint_pos is not None:
       joint_target, joint_vel = sample.joint_pos, sample.joint_vel
     else:
@@ -241,12 +243,12 @@ class WritingTask(composer.Task):
   @staticmethod
   def _joint_move(q_start, q_end):
     distance = np.abs(np.asarray(q_end) - q_start).max()
-    duration = plan_lib.timing_lib.minjerk_duration(distance, _JOINT_SPEED_RADPS,
-                                                    _JOINT_ACCEL_RADPS2, _MIN_JOINT_MOVE_S)
+    duration = timing_lib.minjerk_duration(distance, _JOINT_SPEED_RADPS, _JOINT_ACCEL_RADPS2,
+                                           _MIN_JOINT_MOVE_S)
     return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end),
                               duration_s=duration)
 
-  def _update_target(self, physics, t):
+  def _update_target(self, t):
     sample = self._plan.at(t)
     if sample.tip_pos is not None:
       self._target_pos = sample.tip_pos
@@ -257,11 +259,10 @@ class WritingTask(composer.Task):
     return sample
 
   def _make_observables(self):
-    kin = lambda: self._kinematics  # noqa: E731 -- bound after the first reset
     items = dict(
-        joint_pos=lambda physics: physics.data.qpos[kin().qpos_index].copy(),
-        joint_vel=lambda physics: physics.data.qvel[kin().dof_index].copy(),
-        pen_tip_pos=lambda physics: physics.data.site_xpos[kin().site_id].copy(),
+        joint_pos=lambda physics: physics.data.qpos[self._kinematics.qpos_index].copy(),
+        joint_vel=lambda physics: physics.data.qvel[self._kinematics.dof_index].copy(),
+        pen_tip_pos=lambda physics: physics.data.site_xpos[self._kinematics.site_id].copy(),
         pen_target_pos=lambda physics: np.array(self._target_pos),
         pen_down=lambda physics: np.array([float(self._pen_down)]),
         progress=lambda physics: np.array(
