@@ -10,9 +10,13 @@ STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup demo test clean
+.PHONY: setup fonts demo test clean
 
-setup: $(STAMP)
+setup: $(STAMP) fonts
+
+# Make Me a Hanzi's stroke data, fetched once into ~/.cache (outside the repo).
+fonts: $(STAMP)
+	$(BIN)/robowriter fonts fetch
 
 $(STAMP): environment.txt pyproject.toml
 	bash .ci/system-packages

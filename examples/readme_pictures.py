@@ -1,9 +1,12 @@
-"""Writes the README's pictures to docs/images/: each task run to its end, default content.
+"""Writes the README's pictures to docs/images/: each task run to its end.
 
-    MUJOCO_GL=egl .venv/bin/python examples/readme_pictures.py
+    .venv/bin/python examples/readme_pictures.py [NAME ...]
+
+NAMEs (e.g. plane_text_long_mixed) limit the run to those pictures.
 """
 
 import os
+import sys
 
 import robowriter_dmc
 from robowriter_dmc import cli
@@ -12,15 +15,22 @@ from robowriter_dmc import render
 from robowriter_dmc import report
 
 _OUT = os.path.join(os.path.dirname(__file__), os.pardir, "docs", "images")
-_CASES = (("plane_name", {}), ("plane_text", {}), ("sphere_name", {}), ("sphere_text", {}),
-          ("sphere_text", {"convex": True}))
+LONG_MIXED_TEXT = ("RoboWriter 机器人写字: Li Ang 李昂, Yang Tiancheng 杨天成 and Wu Zijie 吴梓杰 "
+                   "wrote this with a UR5e in 2026. 你好世界! Hello World!")
+_LONG = {"text": LONG_MIXED_TEXT, "wrap": True, "time_limit": 1800.0}
+_CASES = (("plane_name", {}, ""), ("plane_text", {}, ""), ("sphere_name", {}, ""),
+          ("sphere_text", {}, ""), ("sphere_text", {"convex": True}, "_convex"),
+          ("plane_text", _LONG, "_long_mixed"), ("sphere_text", _LONG, "_long_mixed"))
 
 
 def main():
-  for task_name, kwargs in _CASES:
+  only = set(sys.argv[1:])
+  for task_name, kwargs, suffix in _CASES:
+    if only and task_name + suffix not in only:
+      continue
     env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
     wall = cli.run_episode(env, progress=False)
-    stem = os.path.join(_OUT, task_name + ("_convex" if kwargs.get("convex") else ""))
+    stem = os.path.join(_OUT, task_name + suffix)
     export.save_image(render.render_task(env, "overview", 800, 600), stem + "_overview.png")
     export.save_image(render.render_task(env, "top_down", 800, 600), stem + "_top_down.png")
     export.plot_paper(env.task, stem + "_paper.png")

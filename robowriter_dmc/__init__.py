@@ -5,6 +5,13 @@ The planning layers (glyphs, layout, geometry, surfaces, timing, plan, ik)
 are plain numpy and import without MuJoCo.
 """
 
+import os as _os
+
+# Headless machines (CI, servers, these notebooks' kernels) render offscreen
+# through EGL; with a display, dm_control's own default stays.
+if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
+  _os.environ["MUJOCO_GL"] = "egl"
+
 try:
   import dm_control as _dm_control  # noqa: F401
 except ImportError:  # planning-only use: no simulator installed

@@ -1,7 +1,9 @@
-"""The `robowriter` command line: list the tasks, or run one and export its results.
+"""The `robowriter` command line: list the tasks, run one and export its results, fetch font data.
 
     robowriter tasks
     robowriter run sphere_text --text "Hello" --out out/
+    robowriter fonts fetch
+    robowriter fonts list
 """
 
 import argparse
@@ -13,15 +15,20 @@ import numpy as np
 import tqdm
 
 from robowriter_dmc import export
+from robowriter_dmc import glyphs
 from robowriter_dmc import render
 from robowriter_dmc import report
 from robowriter_dmc import suite
+from robowriter_dmc.glyphs import hanzi
 
 
 def _parse(argv):
   parser = argparse.ArgumentParser(prog="robowriter", description=__doc__.splitlines()[0])
   commands = parser.add_subparsers(dest="command", required=True)
   commands.add_parser("tasks", help="list the tasks")
+  fonts = commands.add_parser("fonts", help="the glyph sources")
+  fonts.add_argument("action", choices=("fetch", "list"),
+                     help="fetch: download Make Me a Hanzi's data; list: the font names")
   run = commands.add_parser("run", help="run one task to its end and export the results")
   run.add_argument("task", help=f"one of {', '.join(suite.ALL_TASKS)}")
   run.add_argument("--text", help="what to write (the *_text tasks)")
@@ -31,18 +38,21 @@ def _parse(argv):
   run.add_argument("--radius", type=float, help="sphere radius, m (sphere tasks)")
   run.add_argument("--convex", action="store_true", help="write on the outside of the ball")
   run.add_argument("--timing", help="time law (default: the task's)")
+  run.add_argument("--font", help="Latin font: hershey:NAME or grid (default: hershey:futural)")
+  run.add_argument("--height", type=float, help="cap height, m (default: as large as fits)")
+  run.add_argument("--wrap", action="store_true", help="break long lines at spaces")
   run.add_argument("--out", default="out", help="folder for the results (default: out)")
   run.add_argument("--cameras", default="top_down,overview",
                    help="comma-separated cameras to take pictures with (default: top_down,overview)")
-  run.add_argument("--width", type=int, default=1280)
-  run.add_argument("--height", type=int, default=960)
+  run.add_argument("--image-size", default="1280x960", help="pictures' WIDTHxHEIGHT in pixels")
   run.add_argument("--quiet", action="store_true", help="no progress bar")
   return parser.parse_args(argv)
 
 
 def _task_kwargs(args):
   keys = dict(text=args.text, name=args.name, pinyin=args.pinyin, student_id=args.student_id,
-              radius=args.radius, timing=args.timing, convex=args.convex or None)
+              radius=args.radius, timing=args.timing, convex=args.convex or None, font=args.font,
+              height=args.height, wrap=args.wrap or None)
   return {k: v for k, v in keys.items() if v is not None}
 
 
@@ -60,13 +70,34 @@ def run_episode(env, progress=True):
   return time.perf_counter() - started
 
 
+def _fonts(action):
+  if action == "list":
+    print("\n".join(glyphs.font_names()))
+    return 0
+  try:
+    folder = hanzi.fetch()
+  except RuntimeError as error:
+    print(f"robowriter: {error}", file=sys.stderr)
+    return 1
+  print(f"Make Me a Hanzi data ({hanzi.PACKAGE} {hanzi.VERSION}) is in {folder}")
+  return 0
+
+
 def main(argv=None):
   args = _parse(sys.argv[1:] if argv is None else argv)
   if args.command == "tasks":
     for name in suite.ALL_TASKS:
       print(f"{name:12s} {suite.SUITE[name].__doc__.splitlines()[0]}")
     return 0
+  if args.command == "fonts":
+    return _fonts(args.action)
   cameras = [c.strip() for c in args.cameras.split(",") if c.strip()]
+  try:
+    width, height = (int(n) for n in args.image_size.lower().split("x"))
+  except ValueError:
+    print(f"robowriter: --image-size takes WIDTHxHEIGHT, e.g. 1280x960, got {args.image_size!r}",
+          file=sys.stderr)
+    return 2
   try:
     env = suite.load(args.task, task_kwargs=_task_kwargs(args))
     model = env.physics.model
@@ -83,7 +114,7 @@ def main(argv=None):
   written = []
   for number, camera in enumerate(cameras):
     path = f"{stem}.png" if number == 0 else f"{stem}_{camera}.png"
-    export.save_image(render.render_task(env, camera, args.width, args.height), path)
+    export.save_image(render.render_task(env, camera, width, height), path)
     written.append(path)
   export.plot_paper(env.task, stem + "_paper.png")
   export.save_json(dict(task=args.task, task_kwargs=_task_kwargs(args), **figures),

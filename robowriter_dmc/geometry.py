@@ -96,3 +96,50 @@ def segments_bounds(segments):
   """(min_xy, max_xy) over the control points of segments (bounds the curves)."""
   points = np.concatenate([np.asarray(s, dtype=float) for s in segments])
   return points.min(axis=0), points.max(axis=0)
+
+
+def catmull_rom_beziers(points, alpha=0.5):
+  """Cubic Bezier segments of a Catmull-Rom spline through a polyline's points.
+
+  Repeated consecutive points are dropped first. Knots are spaced by
+  d_i = |p_{i+1} - p_i|^alpha; alpha = 0.5 (centripetal) hugs the polyline at
+  sharp turns and has no cusp or self-intersection within a segment (Yuksel et
+  al. 2011). The tangent at an inner point, per unit knot, is that of the
+  parabola through it and its neighbours at their knots (Barry-Goldman):
+  m_i = (p_i - p_{i-1}) / d_{i-1} - (p_{i+1} - p_{i-1}) / (d_{i-1} + d_i)
+  + (p_{i+1} - p_i) / d_i. Segment i, lasting d_i, then has the control points
+  p_i, p_i + m_i d_i / 3, p_{i+1} - m_{i+1} d_i / 3, p_{i+1}: consecutive
+  segments share the tangent direction at their join. At each end the tangent
+  runs along the end chord, m_0 = (p_1 - p_0) / d_0, as if a point were
+  mirrored beyond the end: a stroke starts and ends heading the way its median
+  does, and overshoots the points' bounding box less than with a
+  zero-curvature end.
+
+  Args:
+    points: (N, D) array, the polyline.
+    alpha: knot exponent: 0 uniform, 0.5 centripetal, 1 chordal.
+
+  Returns:
+    A list of (4, D) control-point arrays, end to end through every distinct
+    point; a single (2, D) straight segment for two distinct points; empty for
+    fewer.
+  """
+  points = np.asarray(points, dtype=float)
+  keep = np.concatenate([[True], np.any(np.diff(points, axis=0) != 0, axis=1)])
+  points = points[keep]
+  if len(points) < 2:
+    return []
+  if len(points) == 2:
+    return [points.copy()]
+  chords = np.diff(points, axis=0)
+  knots = np.linalg.norm(chords, axis=1)**alpha
+  velocity = chords / knots[:, None]
+  tangents = np.empty_like(points)
+  tangents[1:-1] = (velocity[:-1] + velocity[1:]
+                    - (points[2:] - points[:-2]) / (knots[:-1] + knots[1:])[:, None])
+  tangents[0], tangents[-1] = velocity[0], velocity[-1]
+  handles = knots[:, None] / 3.0
+  starts, ends = points[:-1], points[1:]
+  controls = np.stack([starts, starts + tangents[:-1] * handles,
+                       ends - tangents[1:] * handles, ends], axis=1)
+  return list(controls)

@@ -47,42 +47,54 @@ def _name_text(name, pinyin, student_id):
   return "\n".join(lines)
 
 
-def _build(text, surface, random, time_limit, environment_kwargs, timing):
-  task = writing.WritingTask(text, surface, timing=timing)
+def _build(text, surface, random, time_limit, environment_kwargs, **task_kwargs):
+  task = writing.WritingTask(text, surface, **task_kwargs)
   return _environment(task, random, time_limit, environment_kwargs)
+
+
+# Every task takes these keywords as well as its own:
+#   random: seed or numpy RandomState; time_limit: seconds of simulated time;
+#   timing: the time law ("minjerk"); font: the Latin font ("hershey:futural",
+#   any "hershey:NAME", or "grid"); height: cap height in metres (None fits
+#   the text to the area); wrap: break lines at spaces; environment_kwargs:
+#   for composer.Environment.
 
 
 @SUITE.add("plane", "name")
 def plane_name(name=DEFAULT_NAME, pinyin=DEFAULT_PINYIN, student_id=DEFAULT_STUDENT_ID,
-               random=None, time_limit=_DEFAULT_TIME_LIMIT_S, timing="minjerk",
-               environment_kwargs=None):
+               random=None, time_limit=_DEFAULT_TIME_LIMIT_S, timing="minjerk", font=None,
+               height=None, wrap=False, environment_kwargs=None):
   """The fixed content (Chinese name, pinyin, student ID) on the table."""
   return _build(_name_text(name, pinyin, student_id), surfaces.Plane(_WRITE_HEIGHT_M), random,
-                time_limit, environment_kwargs, timing)
+                time_limit, environment_kwargs, timing=timing, font=font, height_m=height,
+                wrap=wrap)
 
 
 @SUITE.add("plane", "text")
 def plane_text(text=DEFAULT_TEXT, random=None, time_limit=_DEFAULT_TIME_LIMIT_S,
-               timing="minjerk", environment_kwargs=None):
+               timing="minjerk", font=None, height=None, wrap=False, environment_kwargs=None):
   """Any text on the table."""
   return _build(text, surfaces.Plane(_WRITE_HEIGHT_M), random, time_limit, environment_kwargs,
-                timing)
+                timing=timing, font=font, height_m=height, wrap=wrap)
 
 
 @SUITE.add("sphere", "name")
 def sphere_name(name=DEFAULT_NAME, pinyin=DEFAULT_PINYIN, student_id=DEFAULT_STUDENT_ID,
                 radius=1.3, convex=False, random=None, time_limit=_DEFAULT_TIME_LIMIT_S,
-                timing="minjerk", environment_kwargs=None):
+                timing="minjerk", font=None, height=None, wrap=False, environment_kwargs=None):
   """The fixed content on a sphere (the inside of a bowl, or a ball with `convex=True`)."""
   return _build(_name_text(name, pinyin, student_id), _sphere(radius, convex), random,
-                time_limit, environment_kwargs, timing)
+                time_limit, environment_kwargs, timing=timing, font=font, height_m=height,
+                wrap=wrap)
 
 
 @SUITE.add("sphere", "text")
 def sphere_text(text=DEFAULT_TEXT, radius=1.3, convex=False, random=None,
-                time_limit=_DEFAULT_TIME_LIMIT_S, timing="minjerk", environment_kwargs=None):
+                time_limit=_DEFAULT_TIME_LIMIT_S, timing="minjerk", font=None, height=None,
+                wrap=False, environment_kwargs=None):
   """Any text on a sphere."""
-  return _build(text, _sphere(radius, convex), random, time_limit, environment_kwargs, timing)
+  return _build(text, _sphere(radius, convex), random, time_limit, environment_kwargs,
+                timing=timing, font=font, height_m=height, wrap=wrap)
 
 
 ALL_TASKS = tuple(SUITE.keys())

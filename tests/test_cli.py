@@ -11,7 +11,7 @@ from robowriter_dmc import export
 
 def test_run_writes_the_picture_the_paper_and_the_report(tmp_path, capsys):
   code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(tmp_path), "--quiet",
-                   "--width", "320", "--height", "240"])
+                   "--image-size", "320x240"])
   assert code == 0
   picture = iio.imread(tmp_path / "plane_text.png")
   assert picture.shape == (240, 320, 3) and picture.std() > 5  # not a blank frame

@@ -65,3 +65,42 @@ def test_sample_stroke_joins_segments_once():
   points = geometry.sample_stroke(stroke, 0.25)
   assert len(points) == 9
   assert not np.any(np.all(np.diff(points, axis=0) == 0, axis=1))
+
+
+def _curve(segments, count):
+  t = np.linspace(0.0, 1.0, count)
+  return np.concatenate([geometry.bezier(segment, t) for segment in segments])
+
+
+def test_two_points_make_one_straight_segment_and_repeats_are_dropped():
+  (segment,) = geometry.catmull_rom_beziers([[0, 0], [0, 0], [2, 1], [2, 1]])
+  np.testing.assert_array_equal(segment, [[0, 0], [2, 1]])
+  assert geometry.catmull_rom_beziers([[1, 1], [1, 1]]) == []
+  segments = geometry.catmull_rom_beziers([[0, 0], [1, 0], [1, 0], [2, 1]])
+  assert len(segments) == 2 and all(np.all(np.isfinite(s)) for s in segments)
+
+
+def test_collinear_points_however_spaced_give_a_curve_that_never_turns_back():
+  # Uneven spacing makes a uniform Catmull-Rom spline loop back; the centripetal one must not.
+  xs = np.array([0.0, 0.01, 1.0, 1.02, 3.0, 3.001, 3.5])
+  segments = geometry.catmull_rom_beziers(np.stack([xs, 0.5 * xs], axis=1))
+  curve = _curve(segments, 400)
+  assert np.all(np.diff(curve[:, 0]) >= -1e-12)
+  np.testing.assert_allclose(curve[:, 1], 0.5 * curve[:, 0], atol=1e-12)
+
+
+def test_a_hairpin_is_rounded_tightly_without_a_loop():
+  # Uniform knots swing wide of this turn, chordal ones wiggle across it.
+  points = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.05], [0.0, 0.1]])
+  curve = _curve(geometry.catmull_rom_beziers(points), 400)
+  assert np.all(curve >= points.min(axis=0) - 0.04)
+  assert np.all(curve <= points.max(axis=0) + 0.04)
+  # It turns through the polyline's half turn and hardly any more: no cusp, no loop.
+  steps = np.diff(curve, axis=0)
+  steps = steps[np.linalg.norm(steps, axis=1) > 0]
+  turns = np.angle(np.exp(1j * np.diff(np.arctan2(steps[:, 1], steps[:, 0]))))
+  assert abs(turns.sum() - (np.pi - np.arctan(0.05))) < 0.01
+  assert np.abs(turns).sum() < np.pi + 0.3 and np.abs(turns).max() < 0.1
+
+
+# Integrity and installation, offline.

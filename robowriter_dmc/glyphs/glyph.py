@@ -1,6 +1,7 @@
 """The glyph: one character's pen strokes, in font-independent units."""
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -25,7 +26,11 @@ class Glyph:
   advance: float
   source: str
 
-  def bounds(self):
-    """(min_xy, max_xy) of all control points (a box around the ink)."""
+  @functools.cached_property
+  def _bounds(self):
     points = np.concatenate([s for stroke in self.strokes for s in stroke])
     return points.min(axis=0), points.max(axis=0)
+
+  def bounds(self):
+    """(min_xy, max_xy) of all control points (a box around the ink)."""
+    return self._bounds

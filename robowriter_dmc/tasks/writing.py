@@ -59,19 +59,24 @@ class WritingTask(composer.Task):
     timing: name of the time law, one of `timing.TIMINGS`.
     lift_m: pen-up height above the surface, metres.
     damping: damped-least-squares lambda of the IK.
+    font: the Latin font, see `glyphs.font_names()`; the default if None.
+    height_m: fixed cap height, metres; None fits the text to the area.
+    wrap: break lines at spaces to fit the area's width.
 
   Raises:
     ValueError: for text that cannot be written (empty, unknown characters,
       too large) or settings out of range, before anything is simulated.
   """
 
-  def __init__(self, text, surface, area=None, timing="minjerk", lift_m=0.05, damping=0.1):
+  def __init__(self, text, surface, area=None, timing="minjerk", lift_m=0.05, damping=0.1,
+               font=None, height_m=None, wrap=False):
     if timing not in timing_lib.TIMINGS:
       raise ValueError(f"timing must be one of {tuple(timing_lib.TIMINGS)}, got {timing!r}")
     self._area = area or layout_lib.WritingArea()
     self._surface = surface
     self._text = text
-    self._layout = layout_lib.layout_text(text, self._area)
+    self._layout = layout_lib.layout_text(text, self._area, height_m=height_m, font=font,
+                                          wrap=wrap)
     self._strokes = plan_lib.plan_strokes(self._layout, surface, timing_lib.TIMINGS[timing](),
                                           lift_m=lift_m)
     self._ik = ik_lib.DifferentialIK(damping=damping)

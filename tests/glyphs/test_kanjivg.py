@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from robowriter_dmc import glyphs
 from robowriter_dmc.glyphs import kanjivg
 
 
@@ -29,17 +28,3 @@ def test_glyphs_sit_in_the_cjk_box(char):
   assert low[0] >= 0 and high[0] <= kanjivg.SIZE
   assert low[1] >= -kanjivg.DESCENT and high[1] <= kanjivg.SIZE - kanjivg.DESCENT
   assert high[1] - low[1] > 0.8  # taller than a Latin x-height, about a capital
-
-
-def test_latin_comes_from_the_grid_font_and_chinese_from_kanjivg():
-  found = glyphs.glyphs_for("Li 李")
-  assert found["L"].source == "grid" and found["李"].source == "kanjivg"
-  assert " " not in found
-
-
-def test_a_character_no_source_has_is_named_with_the_sources():
-  with pytest.raises(ValueError) as error:
-    glyphs.glyphs_for("ok €€ \u2603")
-  message = str(error.value)
-  assert "'€'" in message and "U+2603" in message
-  assert "grid" in message and "kanjivg" in message and "supported" in message

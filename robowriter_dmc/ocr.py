@@ -1,0 +1,105 @@
+"""Reading the ink back: a clean picture of it, and Tesseract's reading of that picture.
+
+A grader (or a test) can ask whether what the robot wrote says what it was
+told to write. The picture is the ink seen from straight above, black on
+white, with strokes drawn as wide as a felt pen would make them at that
+letter size; Tesseract (the `tesseract` program, English and simplified
+Chinese models) reads it.
+
+Tesseract's reading of centre-line writing changes with the picture's scale
+(a 5 read as an S at one size, right at the next), so `read_ink` reads the
+ink at several scales and takes the reading most of them agree on.
+"""
+
+import collections
+import shutil
+import subprocess
+
+import matplotlib
+matplotlib.use("Agg")
+from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
+import numpy as np  # noqa: E402
+
+# Stroke width as a fraction of the cap height, and the scales (capital height
+# in pixels) read: Tesseract does best with capitals 40-64 pixels tall.
+_PEN_WIDTH_PER_CAP = 0.11
+_PIXELS_PER_CAP = 48
+_VOTING_SCALES = (40, 44, 48, 52, 56, 60, 64)
+_BORDER_CAPS = 1.0
+_LANGUAGES = "eng+chi_sim"
+
+
+def ink_image(polylines, cap_height_m, pixels_per_cap=_PIXELS_PER_CAP):
+  """(H, W) uint8 picture of the ink seen from above: black strokes on white.
+
+  Args:
+    polylines: inked polylines, (N, 3) or (N, 2) arrays (x, y used), metres.
+    cap_height_m: the text's cap height, which sets the scale and pen width.
+    pixels_per_cap: how many pixels tall a capital is in the picture.
+  """
+  points = np.concatenate([p[:, :2] for p in polylines])
+  low = points.min(axis=0) - _BORDER_CAPS * cap_height_m
+  high = points.max(axis=0) + _BORDER_CAPS * cap_height_m
+  size_px = (high - low) * pixels_per_cap / cap_height_m
+  figure = plt.figure(figsize=(size_px[0] / 100, size_px[1] / 100), dpi=100)
+  axes = figure.add_axes((0, 0, 1, 1))
+  axes.set_axis_off()
+  width_pt = _PEN_WIDTH_PER_CAP * pixels_per_cap * 72 / 100
+  for polyline in polylines:
+    axes.plot(polyline[:, 0], polyline[:, 1], color="black", lw=width_pt,
+              solid_capstyle="round", solid_joinstyle="round")
+  axes.set_xlim(low[0], high[0])
+  axes.set_ylim(low[1], high[1])
+  figure.canvas.draw()
+  image = np.asarray(figure.canvas.buffer_rgba())[:, :, 0].copy()
+  plt.close(figure)
+  return image
+
+
+def available():
+  """Whether the `tesseract` program is installed."""
+  return shutil.which("tesseract") is not None
+
+
+def read(image, languages=_LANGUAGES, page_segmentation=6):
+  """Tesseract's reading of a picture of text.
+
+  Args:
+    image: (H, W) or (H, W, 3) uint8 array.
+    languages: Tesseract language models, e.g. "eng" or "eng+chi_sim".
+    page_segmentation: Tesseract's --psm (6: one uniform block of text).
+
+  Returns:
+    The text read, lines joined with "\\n", stripped.
+
+  Raises:
+    RuntimeError: if Tesseract is not installed or fails.
+  """
+  import imageio.v3 as iio  # pylint: disable=g-import-not-at-top
+  if not available():
+    raise RuntimeError("reading the ink needs Tesseract: apt-get install tesseract-ocr "
+                       "tesseract-ocr-eng tesseract-ocr-chi-sim (or make setup)")
+  encoded = iio.imwrite("<bytes>", np.asarray(image), extension=".png")
+  result = subprocess.run(["tesseract", "stdin", "stdout", "-l", languages, "--psm",
+                           str(page_segmentation)], input=encoded, capture_output=True,
+                          check=False)
+  if result.returncode != 0:
+    raise RuntimeError(f"tesseract failed: {result.stderr.decode(errors='replace').strip()}")
+  return result.stdout.decode("utf-8").strip()
+
+
+def read_ink(polylines, cap_height_m, languages=_LANGUAGES):
+  """What Tesseract reads in the ink: the reading most scales agree on.
+
+  Args:
+    polylines: inked polylines, (N, 3) or (N, 2) arrays, metres.
+    cap_height_m: the text's cap height.
+    languages: Tesseract language models.
+
+  Returns:
+    The text read, with its lines joined by "\n".
+  """
+  readings = [read(ink_image(polylines, cap_height_m, scale), languages)
+              for scale in _VOTING_SCALES]
+  # Ties go to the reading seen first, at the smaller scale.
+  return collections.Counter(readings).most_common(1)[0][0]
