@@ -47,6 +47,20 @@ def cumulative_length(points):
   return np.concatenate([[0.0], np.cumsum(steps)])
 
 
+def vertex_tangents(points):
+  """(N, D) unit tangents at a polyline's vertices: along the sum of the unit
+  chords either side (the end chords at the ends; the incoming chord where
+  the path turns back on itself)."""
+  points = np.asarray(points, dtype=float)
+  chords = np.diff(points, axis=0)
+  units = chords / np.maximum(np.linalg.norm(chords, axis=1, keepdims=True), 1e-15)
+  tangents = np.concatenate([units[:1], units[:-1] + units[1:], units[-1:]])
+  lengths = np.linalg.norm(tangents, axis=1, keepdims=True)
+  reversed_ = lengths[1:-1, 0] < 1e-9
+  tangents[1:-1][reversed_] = units[:-1][reversed_]
+  return tangents / np.maximum(np.linalg.norm(tangents, axis=1, keepdims=True), 1e-15)
+
+
 def resample(points, step):
   """Resamples a polyline at equal arc-length spacing.
 
@@ -143,3 +157,76 @@ def catmull_rom_beziers(points, alpha=0.5):
   controls = np.stack([starts, starts + tangents[:-1] * handles,
                        ends - tangents[1:] * handles, ends], axis=1)
   return list(controls)
+
+
+# Points closer than this (metres, or the points' units) count as one.
+_SAME_POINT = 1e-9
+
+
+def join_polylines(polylines):
+  """One polyline through polylines that meet end to start, without repeated points."""
+  points = np.concatenate([np.asarray(p, dtype=float) for p in polylines if len(p)])
+  keep = np.concatenate([[True], np.linalg.norm(np.diff(points, axis=0), axis=1) > _SAME_POINT])
+  return points[keep] if keep.sum() >= 2 else points[:1].repeat(2, axis=0)
+
+
+def _between(points, start, stop):
+  """The part of a polyline from arc length `start` to `stop` (start < stop)."""
+  arc = cumulative_length(points)
+  inside = (arc > start) & (arc < stop)
+  ends = [np.array([np.interp(a, arc, axis) for axis in points.T]) for a in (start, stop)]
+  return np.concatenate([ends[0][None], points[inside], ends[1][None]])
+
+
+# Corners that turn further than this are reversals: a rounded reversal would
+# not reach the corner at all, so they stay sharp.
+_MAX_ROUNDED_TURN = np.radians(150)
+
+
+def round_corners(polylines, radius, step, tolerance=None, max_turn=_MAX_ROUNDED_TURN):
+  """Joins polylines end to start, rounding each junction with a quadratic Bezier.
+
+  At a junction J the last d of the incoming piece and the first d of the
+  outgoing one are replaced by the quadratic Bezier from the cut point a,
+  with J as its control point, to the cut point b: tangent to both pieces,
+  passing d sin(theta / 2) / 2 from J for a turn theta. d is `radius`, less
+  where `tolerance` asks (d <= 2 tolerance / sin(theta / 2)) or a piece is
+  short (its length for the first and last pieces, half of it for inner
+  pieces, which are rounded at both ends). Turns sharper than `max_turn`
+  stay sharp corners.
+
+  Args:
+    polylines: (N_k, D) arrays, each ending where the next begins.
+    radius: how far from each junction the rounding may start, in the points' units.
+    step: sampling step of the rounding curves.
+    tolerance: largest distance of the rounding from the junction, or None.
+    max_turn: sharpest turn (rad) that is rounded.
+
+  Returns:
+    (M, D) array.
+  """
+  pieces = [np.asarray(p, dtype=float) for p in polylines if polyline_length(p) > 0]
+  if not pieces:
+    return np.asarray(polylines[0], dtype=float)[:1].repeat(2, axis=0)
+  lengths = [polyline_length(p) for p in pieces]
+  cuts = []  # the radius used at each junction
+  for k in range(len(pieces) - 1):
+    incoming = pieces[k][-1] - pieces[k][-2]
+    outgoing = pieces[k + 1][1] - pieces[k + 1][0]
+    cosine = np.dot(incoming, outgoing) / (np.linalg.norm(incoming) * np.linalg.norm(outgoing))
+    turn = np.arccos(np.clip(cosine, -1.0, 1.0))
+    room_in = lengths[k] if k == 0 else lengths[k] / 2
+    room_out = lengths[k + 1] if k + 1 == len(pieces) - 1 else lengths[k + 1] / 2
+    cut = min(radius, room_in, room_out)
+    if tolerance is not None and turn > 0:
+      cut = min(cut, 2 * tolerance / np.sin(turn / 2))
+    cuts.append(0.0 if turn > max_turn else cut)
+  out = []
+  for k, piece in enumerate(pieces):
+    start = cuts[k - 1] if k > 0 else 0.0
+    stop = lengths[k] - (cuts[k] if k < len(cuts) else 0.0)
+    out.append(_between(piece, start, stop))
+    if k < len(cuts) and cuts[k] > 0:
+      a, b = out[-1][-1], _between(pieces[k + 1], cuts[k], lengths[k + 1])[0]
+      out.append(sample_segment(np.stack([a, piece[-1], b]), step))
+  return join_polylines(out)

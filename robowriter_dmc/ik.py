@@ -128,3 +128,56 @@ def solve(kinematics, q_init, target_pos, target_axis=None, rest_pose=None,
   raise ValueError(f"inverse kinematics found no pose within {tolerance_m} m of the target "
                    f"{np.round(target_pos, 4).tolist()} (last error {position_error:.2e} m): "
                    "is it inside the arm's workspace?")
+
+
+def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis=None,
+                     stride=10, newton_steps=2):
+  """How fast the pen may go along a path before some joint reaches its speed limit.
+
+  Walks the path with the arm (a few Newton steps per sampled point, warm-started
+  from the previous one), and at each sampled point maps a unit pen velocity
+  along the path (the pen axis held) to joint rates through the task
+  Jacobian's pseudo-inverse: the limit is `joint_speed_radps` over the largest
+  rate.
+
+  Args:
+    kinematics: function q -> (tip_pos, jac_pos, tip_axis, jac_rot).
+    q_start: (n,) joint angles near the path's first point, rad.
+    points: (N, 3) the path, m.
+    joint_speed_radps: the joints' speed limit, rad/s.
+    target_axis: (3,) the pen axis held along the path, (N, 3) one per point,
+      or None.
+    stride: evaluate every `stride`-th point; the rest are interpolated.
+    newton_steps: position steps per sampled point.
+
+  Returns:
+    ((N,) pen speed limits in m/s, (n,) joint angles at the path's end).
+  """
+  points = np.asarray(points, dtype=float)
+  picked = np.unique(np.concatenate([np.arange(0, len(points), stride), [len(points) - 1]]))
+  tangents = np.gradient(points, axis=0)
+  tangents /= np.maximum(np.linalg.norm(tangents, axis=1, keepdims=True), 1e-15)
+  axes = None if target_axis is None else np.broadcast_to(target_axis, points.shape)
+  q = np.array(q_start, dtype=float)
+  limits = []
+  for i in picked:
+    held = None if axes is None else axes[i]
+    for _ in range(newton_steps):
+      tip, jac_pos, axis, jac_rot = kinematics(q)
+      jacobian, error = _task(tip, jac_pos, axis, jac_rot, points[i], held)
+      q = q + np.linalg.pinv(jacobian, rcond=_NULL_SPACE_RCOND) @ error
+    tip, jac_pos, axis, jac_rot = kinematics(q)
+    jacobian, _ = _task(tip, jac_pos, axis, jac_rot, points[i], held)
+    wanted = np.concatenate([tangents[i], np.zeros(len(jacobian) - 3)])
+    rates = np.abs(np.linalg.pinv(jacobian, rcond=_NULL_SPACE_RCOND) @ wanted)
+    limits.append(joint_speed_radps / max(rates.max(), 1e-12))
+  return np.interp(np.arange(len(points)), picked, limits), q
+
+
+def _task(tip, jac_pos, axis, jac_rot, target_pos, target_axis):
+  """The stacked task Jacobian and its error: position, and the axis if one is held."""
+  if target_axis is None:
+    return jac_pos, target_pos - tip
+  free_spin = np.eye(3) - np.outer(axis, axis)
+  return (np.vstack([jac_pos, free_spin @ jac_rot]),
+          np.concatenate([target_pos - tip, free_spin @ np.cross(axis, target_axis)]))

@@ -12,7 +12,34 @@ from typing import Optional
 import numpy as np
 
 from robowriter_dmc import geometry
+from robowriter_dmc import lookahead
 from robowriter_dmc import timing as timing_lib
+
+# The timing policies a task can be asked for by name (task_kwarg `timing`).
+TIMINGS = {"blended": lookahead.BlendedTiming, "minjerk": timing_lib.MinJerkTiming}
+
+
+def make_timing(name, **params):
+  """The timing policy `name` with some parameters set by short names.
+
+  A short name is a field's name without its unit: `pen_speed` sets
+  `pen_speed_mps`.
+
+  Raises:
+    ValueError: for an unknown policy or a parameter it does not have.
+  """
+  if name not in TIMINGS:
+    raise ValueError(f"timing must be one of {tuple(TIMINGS)}, got {name!r}")
+  policy = TIMINGS[name]
+  fields = [f.name for f in dataclasses.fields(policy) if f.name != "joint_speed_caps"]
+  settings = {}
+  for key, value in params.items():
+    matches = [f for f in fields if f == key or f.rsplit("_", 1)[0] == key]
+    if not matches:
+      short = sorted({f.rsplit("_", 1)[0] for f in fields})
+      raise ValueError(f"{key!r} is not a parameter of {name!r} timing; it takes {short}")
+    settings[matches[0]] = value
+  return policy(**settings)
 
 @dataclasses.dataclass(frozen=True)
 class PlanSample:
@@ -34,13 +61,19 @@ class PlanSample:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class PathMove:
-  """The pen tip along an (N, 3) polyline, paced by a time law."""
+  """The pen tip along an (N, 3) polyline, paced by a time law.
+
+  The position moves along the polyline's chords; the velocity's direction
+  turns smoothly between the tangents at the vertices, so a finely sampled
+  curve gives a velocity without a kink at every vertex.
+  """
   points: np.ndarray
   law: timing_lib.MinJerk  # or any law with `duration_s` and `at(t) -> (s, ds/dt)`
   pen_down: bool
 
   def __post_init__(self):
     object.__setattr__(self, "_arc", geometry.cumulative_length(self.points))
+    object.__setattr__(self, "_tangents", geometry.vertex_tangents(self.points))
 
   @property
   def duration_s(self):
@@ -59,23 +92,36 @@ class PathMove:
     arc = self._arc
     i = int(np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(arc) - 2))
     span = arc[i + 1] - arc[i]
-    direction = (self.points[i + 1] - self.points[i]) / span if span > 0 else np.zeros(3)
-    position = self.points[i] + direction * (s - arc[i])
+    if span <= 0:
+      return PlanSample(pen_down=self.pen_down, tip_pos=self.points[i], tip_vel=np.zeros(3))
+    f = min(max((s - arc[i]) / span, 0.0), 1.0)
+    position = self.points[i] + f * (self.points[i + 1] - self.points[i])
+    direction = (1 - f) * self._tangents[i] + f * self._tangents[i + 1]
+    direction /= max(np.sqrt(direction @ direction), 1e-12)
     return PlanSample(pen_down=self.pen_down, tip_pos=position, tip_vel=direction * speed)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class JointMove:
-  """Rest-to-rest minimum-jerk motion between two joint configurations."""
+  """A straight line in joint space, rest to rest, paced by a time law over its length.
+
+  The law runs over the largest joint's travel (rad), so its speed and
+  acceleration limits bind the fastest joint.
+  """
   q_start: np.ndarray
   q_end: np.ndarray
-  duration_s: float
+  law: object
+
+  @property
+  def duration_s(self):
+    return self.law.duration_s
 
   def at(self, t):
-    u, du, _ = timing_lib.minjerk(t / self.duration_s)
+    s, speed = self.law.at(t)
     delta = np.asarray(self.q_end) - np.asarray(self.q_start)
-    return PlanSample(pen_down=False, joint_pos=self.q_start + u * delta,
-                      joint_vel=delta * du / self.duration_s)
+    span = max(self.law.length, 1e-12)
+    return PlanSample(pen_down=False, joint_pos=self.q_start + (s / span) * delta,
+                      joint_vel=delta * (speed / span))
 
 
 class Plan:
@@ -112,23 +158,22 @@ class Plan:
     return polylines
 
 
-def _path_move(points, timing, pen_down):
-  return PathMove(points=points, law=timing.law(geometry.polyline_length(points), pen_down),
-                  pen_down=pen_down)
-
-
 def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
   """Plans the pen-tip moves that write a layout on a surface.
 
   Each segment is sampled every `step_m` in the plane and then projected onto
   the surface (so the path follows a curved surface instead of cutting
   chords through it). Between strokes the pen lifts `lift_m` straight up,
-  travels at that height above the surface and comes straight down.
+  travels at that height above the surface and comes straight down. The
+  timing policy paces these pieces: `timing.MinJerkTiming` one move per
+  piece, each from rest to rest; `lookahead.BlendedTiming` one move per
+  stroke and one per hop.
 
   Args:
     layout: a `layout.Layout`.
     surface: a surface from `surfaces`.
-    timing: a `timing.MinJerkTiming`; its defaults if None.
+    timing: a timing policy (`moves(pieces, pen_down, step_m, surface)`);
+      minimum jerk if None.
     lift_m: pen-up height above the surface, metres.
     step_m: sampling step along every path, metres.
 
@@ -140,20 +185,27 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
   if not lift_m > 0 or not step_m > 0:
     raise ValueError(f"lift_m and step_m must be positive, got {lift_m}, {step_m}")
   up = np.array([0.0, 0.0, lift_m])
+
+  def line(a, b):
+    return geometry.resample(np.stack([a, b]), step_m)
+
   moves, previous_xy = [], None
+
+  def add(pieces, pen_down):
+    for points, law in timing.moves(pieces, pen_down, step_m, surface):
+      moves.append(PathMove(points=points, law=law, pen_down=pen_down))
+
   for stroke in layout.strokes:
     start_xy = stroke.segments[0][0]
-    if previous_xy is not None:
-      travel = geometry.resample(np.stack([previous_xy, start_xy]), step_m)
-      moves.append(_path_move(surface.project(travel) + up, timing, pen_down=False))
     start = surface.project(start_xy)[0]
-    moves.append(_path_move(geometry.resample(np.stack([start + up, start]), step_m),
-                            timing, pen_down=False))
-    for segment in stroke.segments:
-      moves.append(_path_move(surface.project(geometry.sample_segment(segment, step_m)),
-                              timing, pen_down=True))
+    hop = []
+    if previous_xy is not None:
+      end = surface.project(previous_xy)[0]
+      hop += [line(end, end + up), surface.project(line(previous_xy, start_xy)) + up]
+    add(hop + [line(start + up, start)], pen_down=False)
+    add([surface.project(geometry.sample_segment(s, step_m)) for s in stroke.segments],
+        pen_down=True)
     previous_xy = stroke.segments[-1][-1]
-    end = surface.project(previous_xy)[0]
-    moves.append(_path_move(geometry.resample(np.stack([end, end + up]), step_m),
-                            timing, pen_down=False))
+  end = surface.project(previous_xy)[0]
+  add([line(end, end + up)], pen_down=False)
   return moves

@@ -47,54 +47,67 @@ def _name_text(name, pinyin, student_id):
   return "\n".join(lines)
 
 
-def _build(text, surface, random, time_limit, environment_kwargs, **task_kwargs):
-  task = writing.WritingTask(text, surface, **task_kwargs)
-  return _environment(task, random, time_limit, environment_kwargs)
-
-
-# Every task takes these keywords as well as its own:
+# Every task takes these keywords as well as its own (all optional):
 #   random: seed or numpy RandomState; time_limit: seconds of simulated time;
-#   timing: the time law ("minjerk"); font: the Latin font ("hershey:futural",
-#   any "hershey:NAME", or "grid"); height: cap height in metres (None fits
-#   the text to the area); wrap: break lines at spaces; environment_kwargs:
-#   for composer.Environment.
+#   environment_kwargs: for composer.Environment; and the settings below.
+_SETTINGS = {
+    "timing": "the timing policy: 'blended' (look-ahead, the default) or 'minjerk'",
+    "pen": "'vertical' (the default) or 'normal' (along the surface normal)",
+    "font": "the Latin font: 'hershey:futural' (the default), 'hershey:NAME' or 'grid'",
+    "height": "cap height in metres (default: as large as fits, at most 0.06)",
+    "wrap": "break lines at spaces to fit the area (default False)",
+    "damping": "the IK's damped-least-squares lambda (default 0.1)",
+}
+# ...and the timing policy's parameters by short name.
+_TIMING_PARAMS = ("pen_speed", "pen_accel", "travel_speed", "travel_accel", "junction_deviation",
+                  "corner_tolerance", "sharp_corner", "curvature_window", "travel_corner",
+                  "smoothing", "min_move")
+
+
+def _build(text, surface, random, time_limit, environment_kwargs, settings):
+  unknown = sorted(set(settings) - set(_SETTINGS) - set(_TIMING_PARAMS))
+  if unknown:
+    raise ValueError(f"unknown task_kwargs {unknown}; the tasks take {sorted(_SETTINGS)}, "
+                     f"the timing parameters {list(_TIMING_PARAMS)}, and random, time_limit, "
+                     "environment_kwargs")
+  timing_params = {k: settings.pop(k) for k in _TIMING_PARAMS if k in settings}
+  if "height" in settings:
+    settings["height_m"] = settings.pop("height")
+  task = writing.WritingTask(text, surface, timing_params=timing_params, **settings)
+  return _environment(task, random, time_limit, environment_kwargs)
 
 
 @SUITE.add("plane", "name")
 def plane_name(name=DEFAULT_NAME, pinyin=DEFAULT_PINYIN, student_id=DEFAULT_STUDENT_ID,
-               random=None, time_limit=_DEFAULT_TIME_LIMIT_S, timing="minjerk", font=None,
-               height=None, wrap=False, environment_kwargs=None):
+               random=None, time_limit=_DEFAULT_TIME_LIMIT_S, environment_kwargs=None,
+               **settings):
   """The fixed content (Chinese name, pinyin, student ID) on the table."""
   return _build(_name_text(name, pinyin, student_id), surfaces.Plane(_WRITE_HEIGHT_M), random,
-                time_limit, environment_kwargs, timing=timing, font=font, height_m=height,
-                wrap=wrap)
+                time_limit, environment_kwargs, settings)
 
 
 @SUITE.add("plane", "text")
 def plane_text(text=DEFAULT_TEXT, random=None, time_limit=_DEFAULT_TIME_LIMIT_S,
-               timing="minjerk", font=None, height=None, wrap=False, environment_kwargs=None):
+               environment_kwargs=None, **settings):
   """Any text on the table."""
   return _build(text, surfaces.Plane(_WRITE_HEIGHT_M), random, time_limit, environment_kwargs,
-                timing=timing, font=font, height_m=height, wrap=wrap)
+                settings)
 
 
 @SUITE.add("sphere", "name")
 def sphere_name(name=DEFAULT_NAME, pinyin=DEFAULT_PINYIN, student_id=DEFAULT_STUDENT_ID,
                 radius=1.3, convex=False, random=None, time_limit=_DEFAULT_TIME_LIMIT_S,
-                timing="minjerk", font=None, height=None, wrap=False, environment_kwargs=None):
+                environment_kwargs=None, **settings):
   """The fixed content on a sphere (the inside of a bowl, or a ball with `convex=True`)."""
   return _build(_name_text(name, pinyin, student_id), _sphere(radius, convex), random,
-                time_limit, environment_kwargs, timing=timing, font=font, height_m=height,
-                wrap=wrap)
+                time_limit, environment_kwargs, settings)
 
 
 @SUITE.add("sphere", "text")
 def sphere_text(text=DEFAULT_TEXT, radius=1.3, convex=False, random=None,
-                time_limit=_DEFAULT_TIME_LIMIT_S, timing="minjerk", font=None, height=None,
-                wrap=False, environment_kwargs=None):
+                time_limit=_DEFAULT_TIME_LIMIT_S, environment_kwargs=None, **settings):
   """Any text on a sphere."""
-  return _build(text, _sphere(radius, convex), random, time_limit, environment_kwargs,
-                timing=timing, font=font, height_m=height, wrap=wrap)
+  return _build(text, _sphere(radius, convex), random, time_limit, environment_kwargs, settings)
 
 
 ALL_TASKS = tuple(SUITE.keys())

@@ -8,6 +8,8 @@ import dataclasses
 
 import numpy as np
 
+from robowriter_dmc import geometry
+
 # Peak speed and peak acceleration of the minimum-jerk profile, as multiples of
 # length / duration and length / duration^2: max u' = 15/8 at tau = 1/2, and
 # max u'' = 10 sqrt(3) / 3 at tau = 1/2 -+ sqrt(3)/6.
@@ -83,6 +85,11 @@ class MinJerkTiming:
   travel_accel_mps2: float = 1.5
   min_move_s: float = 0.1
 
+  def moves(self, pieces, pen_down, step_m, surface=None):
+    """[(points, law)]: each piece of a stroke or hop its own move, from rest to rest."""
+    del step_m, surface  # the pieces are sampled and on the surface already
+    return [(points, self.law(geometry.polyline_length(points), pen_down)) for points in pieces]
+
   def law(self, length, pen_down):
     """The `MinJerk` law of one move of `length` metres, pen down or up."""
     speed, accel = ((self.pen_speed_mps, self.pen_accel_mps2) if pen_down else
@@ -90,5 +97,3 @@ class MinJerkTiming:
     return MinJerk(length=length, duration_s=minjerk_duration(length, speed, accel, self.min_move_s))
 
 
-# The time laws a task can be asked for by name (task_kwarg `timing`).
-TIMINGS = {"minjerk": MinJerkTiming}

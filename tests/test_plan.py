@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from robowriter_dmc import layout
+from robowriter_dmc import lookahead
 from robowriter_dmc import plan
 from robowriter_dmc import surfaces
 
@@ -81,12 +82,58 @@ def test_pen_down_polylines_are_one_per_stroke():
   assert len(whole.pen_down_polylines()) == len(text.strokes)
 
 
-def test_joint_move_is_minjerk_between_the_poses():
-  move = plan.JointMove(np.zeros(6), np.ones(6), duration_s=2.0)
+def test_joint_move_goes_straight_in_joint_space_from_rest_to_rest():
+  arc = np.linspace(0.0, 2.0, 100)
+  caps = np.full(100, 1.0)
+  caps[[0, -1]] = 0.0
+  law = lookahead.time_law(arc, lookahead.forward_backward(arc, caps, 2.0), 0.05)
+  delta = np.array([2.0, -1.0, 0.5, 0.0, 0.0, 1.0])
+  move = plan.JointMove(np.zeros(6), delta, law=law)
   np.testing.assert_allclose(move.at(0.0).joint_pos, 0.0)
-  np.testing.assert_allclose(move.at(2.0).joint_pos, 1.0)
-  np.testing.assert_allclose(move.at(1.0).joint_vel, 1.875 / 2.0)
-  assert move.at(1.0).tip_pos is None and not move.at(1.0).pen_down
+  np.testing.assert_allclose(move.at(move.duration_s).joint_pos, delta)
+  np.testing.assert_allclose(move.at(move.duration_s).joint_vel, 0.0, atol=1e-12)
+  middle = move.at(move.duration_s / 2)
+  assert np.abs(middle.joint_vel).max() == pytest.approx(1.0, rel=1e-3)  # the largest joint
+  np.testing.assert_allclose(np.cross(middle.joint_pos[:3], delta[:3]), 0.0, atol=1e-12)
+  assert middle.tip_pos is None and not middle.pen_down
+
+
+@pytest.mark.parametrize("name", list(plan.TIMINGS))
+def test_timings_are_made_by_name_with_short_parameter_names(name):
+  policy = plan.make_timing(name, pen_speed=0.05)
+  assert policy.pen_speed_mps == 0.05
+  with pytest.raises(ValueError, match="not a parameter"):
+    plan.make_timing(name, pen_colour="red")
+  with pytest.raises(ValueError, match="timing must be one of"):
+    plan.make_timing("fast")
+
+
+def test_blended_writes_each_stroke_in_one_move_and_each_hop_in_one():
+  text = layout.layout_text("Hi 李")
+  moves = plan.plan_strokes(text, _SURFACES["concave"], plan.make_timing("blended"))
+  down = [m for m in moves if m.pen_down]
+  assert len(down) == len(text.strokes)
+  assert len(moves) == 2 * len(text.strokes) + 1  # descend, stroke, hop..., lift
+  for previous, move in zip(moves, moves[1:]):
+    np.testing.assert_allclose(move.start, previous.end, atol=1e-12)
+  for move in down:  # still on the surface, finely sampled
+    np.testing.assert_allclose(_SURFACES["concave"].signed_distance(move.points), 0, atol=1e-9)
+
+
+def test_blended_is_faster_than_minjerk_on_the_same_paths():
+  text = layout.layout_text("Hello World")
+  blended = plan.Plan(plan.plan_strokes(text, _SURFACES["plane"], plan.make_timing("blended")))
+  minjerk = plan.Plan(plan.plan_strokes(text, _SURFACES["plane"], plan.make_timing("minjerk")))
+  assert blended.duration_s < 0.5 * minjerk.duration_s
+  # The same ink, only faster: the strokes' ends stay, and the rounding of
+  # the glyphs' polygon corners stays within its tolerance.
+  tolerance = lookahead.BlendedTiming().corner_tolerance_m
+  for fast, slow in zip(blended.pen_down_polylines(), minjerk.pen_down_polylines()):
+    np.testing.assert_allclose(fast[[0, -1]], slow[[0, -1]], atol=1e-12)
+    a, b = slow[:-1], slow[1:]
+    t = np.clip(np.einsum("pij,ij->pi", fast[:, None] - a, b - a) / ((b - a)**2).sum(1), 0, 1)
+    nearest = np.linalg.norm(fast[:, None] - (a + t[..., None] * (b - a)), axis=2).min(axis=1)
+    assert nearest.max() <= tolerance + 1e-6
 
 
 def test_a_plan_needs_moves():

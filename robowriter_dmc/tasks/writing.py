@@ -9,6 +9,8 @@ servos with the target velocity fed forward. `after_step` records where the
 simulated tip really was; the ink comes from that record.
 """
 
+import dataclasses
+
 from dm_control import composer
 from dm_control import mjcf
 from dm_control.composer.observation import observable
@@ -18,9 +20,9 @@ from dm_env import specs
 
 from robowriter_dmc import ik as ik_lib
 from robowriter_dmc import layout as layout_lib
+from robowriter_dmc import lookahead
 from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import surfaces
-from robowriter_dmc import timing as timing_lib
 from robowriter_dmc.entities import arena as arena_lib
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
@@ -30,11 +32,16 @@ from robowriter_dmc.tasks import ink as ink_lib
 from robowriter_dmc.tasks import pen_kinematics
 
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
+PEN_MODES = ("vertical", "normal")
 _PEN_DOWN_AXIS = np.array([0.0, 0.0, -1.0])
-# Joint-space approach and return: gentle, well under the arm's pi rad/s.
-_JOINT_SPEED_RADPS = 1.0
-_JOINT_ACCEL_RADPS2 = 1.5
-_MIN_JOINT_MOVE_S = 1.0
+# The UR5e's joints reach pi rad/s; planned motion keeps a quarter in reserve.
+_JOINT_SPEED_LIMIT_RADPS = 0.75 * np.pi
+# Joint-space approach and return: the fastest joint's speed and acceleration
+# (within the limit above), the smoothing of the profile, and its resolution.
+_JOINT_SPEED_RADPS = 2.0
+_JOINT_ACCEL_RADPS2 = 6.0
+_JOINT_SMOOTHING_S = 0.05
+_JOINT_MOVE_SAMPLES = 200
 # "Back at the start pose and still": the episode ends within these.
 _AT_REST_RAD = 2e-3
 _AT_REST_RADPS = 5e-3
@@ -50,13 +57,17 @@ _SETTLE_S = 2.0
 
 
 class WritingTask(composer.Task):
-  """Writes `text` on `surface` with a vertical pen, from and back to the start pose.
+  """Writes `text` on `surface` with a pen, from and back to the start pose.
 
   Args:
     text: what to write; "\\n" starts a new line.
     surface: a `surfaces.Plane` or `surfaces.Sphere`.
     area: the `layout.WritingArea`; the course brief's by default.
-    timing: name of the time law, one of `timing.TIMINGS`.
+    timing: name of the timing policy, one of `plan.TIMINGS`.
+    timing_params: its parameters by short name (`pen_speed`, `pen_accel`,
+      `travel_speed`, ...; see `lookahead.BlendedTiming`).
+    pen: "vertical" (the brief's) or "normal": the pen axis along the
+      surface normal.
     lift_m: pen-up height above the surface, metres.
     damping: damped-least-squares lambda of the IK.
     font: the Latin font, see `glyphs.font_names()`; the default if None.
@@ -68,17 +79,17 @@ class WritingTask(composer.Task):
       too large) or settings out of range, before anything is simulated.
   """
 
-  def __init__(self, text, surface, area=None, timing="minjerk", lift_m=0.05, damping=0.1,
-               font=None, height_m=None, wrap=False):
-    if timing not in timing_lib.TIMINGS:
-      raise ValueError(f"timing must be one of {tuple(timing_lib.TIMINGS)}, got {timing!r}")
+  def __init__(self, text, surface, area=None, timing="blended", timing_params=None,
+               pen="vertical", lift_m=0.05, damping=0.1, font=None, height_m=None, wrap=False):
+    if pen not in PEN_MODES:
+      raise ValueError(f"pen must be one of {PEN_MODES}, got {pen!r}")
+    self._pen_mode = pen
+    policy = plan_lib.make_timing(timing, **(timing_params or {}))
     self._area = area or layout_lib.WritingArea()
     self._surface = surface
     self._text = text
     self._layout = layout_lib.layout_text(text, self._area, height_m=height_m, font=font,
                                           wrap=wrap)
-    self._strokes = plan_lib.plan_strokes(self._layout, surface, timing_lib.TIMINGS[timing](),
-                                          lift_m=lift_m)
     self._ik = ik_lib.DifferentialIK(damping=damping)
 
     self._arena = arena_lib.WritingArena()
@@ -100,6 +111,9 @@ class WritingTask(composer.Task):
     # Building it here reports unreachable text before any episode runs.
     scratch = mjcf.Physics.from_mjcf_model(self._arena.mjcf_model)
     self._kinematics = pen_kinematics.PenKinematics(scratch, self._arm.joints, self._pen.tip_site)
+    if isinstance(policy, lookahead.BlendedTiming):
+      policy = dataclasses.replace(policy, joint_speed_caps=self._joint_speed_caps())
+    self._strokes = plan_lib.plan_strokes(self._layout, surface, policy, lift_m=lift_m)
     self._plan = self._build_plan()
     self._bound_physics = None
     self._recorder = ink_lib.TipRecorder()
@@ -149,7 +163,7 @@ class WritingTask(composer.Task):
       q = data.qpos[kin.qpos_index]
       tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
       joint_vel = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
-                                          tip_axis, jac_rot, _PEN_DOWN_AXIS)
+                                          tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
       joint_target = q + joint_vel * self.control_timestep
     offset = np.clip(action, -_ACTION_LIMIT_RAD, _ACTION_LIMIT_RAD)
     data.ctrl[self._actuator_ids] = joint_target + self._velocity_lead_s * joint_vel + offset
@@ -186,6 +200,11 @@ class WritingTask(composer.Task):
   def surface(self):
     """The written `Surface`: `project(xy)`, `normal(p)`, `signed_distance(p)`."""
     return self._surface
+
+  @property
+  def pen_mode(self):
+    """"vertical" or "normal": how the pen axis is held while writing."""
+    return self._pen_mode
 
   @property
   def area(self):
@@ -237,21 +256,42 @@ class WritingTask(composer.Task):
 
   # -- Internals --------------------------------------------------------------
 
+  def _pen_axis(self, target):
+    """The pen axis wanted at a target: down, or into the surface along its normal."""
+    if self._pen_mode == "vertical":
+      return _PEN_DOWN_AXIS
+    return -self._surface.normal(target)[0]
+
+  def _joint_speed_caps(self):
+    """The timing's joint-speed cap: a function of each path, walked in plan order."""
+    first = self._surface.project(self._layout.strokes[0].segments[0][0])[0]
+    state = {"q": ik_lib.solve(self._kinematics.at, ik_lib.REST_POSE, first, self._pen_axis(first))}
+
+    def caps(points):
+      axes = _PEN_DOWN_AXIS if self._pen_mode == "vertical" else -self._surface.normal(points)
+      limits, state["q"] = ik_lib.pen_speed_limits(self._kinematics.at, state["q"], points,
+                                                    _JOINT_SPEED_LIMIT_RADPS, axes)
+      return limits
+    return caps
+
   def _build_plan(self):
     """Joins the approach, the strokes and the return into one `Plan`."""
     start, end = self._strokes[0].start, self._strokes[-1].end
-    q_first = ik_lib.solve(self._kinematics.at, ik_lib.REST_POSE, start, _PEN_DOWN_AXIS)
-    q_last = ik_lib.solve(self._kinematics.at, q_first, end, _PEN_DOWN_AXIS)
+    q_first = ik_lib.solve(self._kinematics.at, ik_lib.REST_POSE, start, self._pen_axis(start))
+    q_last = ik_lib.solve(self._kinematics.at, q_first, end, self._pen_axis(end))
     return plan_lib.Plan([self._joint_move(ur5e.START_POSE, q_first), *self._strokes,
                           self._joint_move(q_last, ur5e.START_POSE)])
 
   @staticmethod
   def _joint_move(q_start, q_end):
-    distance = np.abs(np.asarray(q_end) - q_start).max()
-    duration = timing_lib.minjerk_duration(distance, _JOINT_SPEED_RADPS, _JOINT_ACCEL_RADPS2,
-                                           _MIN_JOINT_MOVE_S)
-    return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end),
-                              duration_s=duration)
+    """Approach or return: the fastest joint at most _JOINT_SPEED_RADPS, smoothed."""
+    distance = float(np.abs(np.asarray(q_end) - q_start).max())
+    arc = np.linspace(0.0, distance, _JOINT_MOVE_SAMPLES)
+    caps = np.full(len(arc), _JOINT_SPEED_RADPS)
+    caps[[0, -1]] = 0.0
+    law = lookahead.time_law(arc, lookahead.forward_backward(arc, caps, _JOINT_ACCEL_RADPS2),
+                             _JOINT_SMOOTHING_S)
+    return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end), law=law)
 
   def _update_target(self, t):
     sample = self._plan.at(t)

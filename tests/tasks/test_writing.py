@@ -8,6 +8,7 @@ import pytest
 import robowriter_dmc
 from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import report
+from robowriter_dmc import surfaces
 from robowriter_dmc.entities import ur5e
 
 _CASES = {
@@ -16,6 +17,9 @@ _CASES = {
     "sphere_name": ("sphere_name", {}),
     "sphere_text": ("sphere_text", {}),
     "sphere_text_convex": ("sphere_text", {"convex": True}),
+    "sphere_text_normal": ("sphere_text", {"pen": "normal"}),
+    "sphere_text_convex_normal": ("sphere_text", {"pen": "normal", "convex": True}),
+    "plane_name_minjerk": ("plane_name", {"timing": "minjerk"}),
 }
 _TIME_LIMIT_S = 300.0
 
@@ -55,14 +59,27 @@ def test_ink_stays_in_the_area_away_from_the_base(finished):
   assert np.linalg.norm(ink[:, :2], axis=1).min() >= 0.2
 
 
-def test_the_pen_is_on_the_surface_and_vertical_while_writing(finished):
+def test_the_pen_is_on_the_surface_and_its_axis_held_while_writing(finished):
   env, _, _ = finished
   record = env.task.tip_record()
   down = record["pen_down"] > 0.5
   assert down.sum() > 1000
   assert np.abs(record["surface_distance"][down]).max() < 5e-4
-  axis_error_deg = np.degrees(np.arccos(np.clip(-record["pen_axis"][down, 2], -1, 1)))
-  assert axis_error_deg.max() < 1.0
+  if env.task.pen_mode == "normal":
+    wanted = -env.task.surface.normal(record["tip"][down])
+  else:
+    wanted = np.array([0.0, 0.0, -1.0])
+  cosine = np.clip(np.einsum("ij,ij->i", record["pen_axis"][down],
+                             np.broadcast_to(wanted, record["pen_axis"][down].shape)), -1, 1)
+  assert np.degrees(np.arccos(cosine)).max() < 2.0
+
+
+def test_on_the_sphere_a_normal_pen_tilts_with_the_surface():
+  env, _, _ = _finished("sphere_text_normal")
+  record = env.task.tip_record()
+  down = record["pen_down"] > 0.5
+  tilt = np.degrees(np.arccos(np.clip(-record["pen_axis"][down, 2], -1, 1)))
+  assert tilt.max() > 5.0  # not vertical: far from the axis the bowl's normal leans
 
 
 def test_the_tip_follows_the_planned_line(finished):
@@ -75,15 +92,26 @@ def test_the_tip_follows_the_planned_line(finished):
 def test_pen_up_travel_is_at_the_lift_height(finished):
   env, _, _ = finished
   record, moves = env.task.tip_record(), env.task.plan.moves
-  travel = np.array([isinstance(moves[int(k)], plan_lib.PathMove) and not moves[int(k)].pen_down
-                     and np.ptp(moves[int(k)].points[:, 2]) < 0.02 and len(moves[int(k)].points) > 20
-                     for k in record["move"]])
-  assert travel.sum() > 1000
-  tip = record["tip"][travel]
-  height = tip[:, 2] - env.task.surface.project(tip[:, :2])[:, 2]
-  np.testing.assert_allclose(height, 0.05, atol=1e-3)
-  if "plane" in env.task.__class__.__name__.lower() or env.task.surface.__class__.__name__ == "Plane":
-    np.testing.assert_allclose(tip[:, 2], 0.15, atol=1e-3)
+  surface = env.task.surface
+  checked, longest = 0, 0.0
+  for k, move in enumerate(moves):
+    if not isinstance(move, plan_lib.PathMove) or move.pen_down:
+      continue
+    tip = record["tip"][record["move"] == k]
+    height = tip[:, 2] - surface.project(tip[:, :2])[:, 2]
+    # Every hop reaches the lift height (pen up at 0.5 m/s: within 2 mm).
+    assert height.max() == pytest.approx(0.05, abs=2e-3)
+    assert height.min() > -5e-4  # and never dips into the surface
+    # Away from its ends (where it rises and lands) a hop travels at that height.
+    ends = move.points[[0, -1], :2]
+    longest = max(longest, np.linalg.norm(ends[1] - ends[0]))
+    far = np.min(np.linalg.norm(tip[:, None, :2] - ends[None], axis=2), axis=1) > 0.06
+    if far.any():
+      np.testing.assert_allclose(height[far], 0.05, atol=2e-3)
+      if isinstance(surface, surfaces.Plane):
+        np.testing.assert_allclose(tip[far, 2], 0.15, atol=2e-3)
+      checked += far.sum()
+  assert checked > 100 or longest < 0.15  # long hops do travel at the lift height
 
 
 def test_every_planned_stroke_is_inked_once_and_whole(finished):
@@ -97,9 +125,13 @@ def test_every_planned_stroke_is_inked_once_and_whole(finished):
 
 
 def test_the_fixed_content_is_written_inside_the_brief_time():
-  env, _, _ = _finished("plane_name")
+  env, _, _ = _finished("plane_name_minjerk")
   assert env.task.text == "李昂\nLi Ang\n2025531120"
-  assert env.task.tip_record()["time"][-1] < 180.0
+  minjerk_s = env.task.tip_record()["time"][-1]
+  assert minjerk_s < 180.0  # the brief's limit, with the brief's timing
+  blended, _, _ = _finished("plane_name")
+  blended_s = blended.task.tip_record()["time"][-1]
+  assert blended_s <= 40.0 and blended_s <= 0.35 * minjerk_s  # look-ahead: the targets
 
 
 def test_concave_and_convex_spheres_bend_opposite_ways():

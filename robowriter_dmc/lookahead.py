@@ -1,0 +1,247 @@
+"""Look-ahead speed profiles: one smooth pace along a whole path, the way CNC planners do it.
+
+The profile is planned on the path's vertices (docs/timing.md derives it):
+
+1. a speed cap at every vertex: the pen-speed limit, the curvature limit
+   v^2 kappa <= a, the junction-deviation corner speed
+   v^2 = a delta sin(theta/2) / (1 - sin(theta/2)) (GRBL's), and an optional
+   caller's cap (the arm's joint-speed limit through its Jacobian);
+2. a forward and a backward pass, v_i^2 <= v_{i-1}^2 + 2 a ds, from rest to rest;
+3. the time law on a uniform clock, its velocity smoothed by two moving
+   averages of `smoothing_s` each: the acceleration becomes continuous and the
+   jerk bounded by 2 a / smoothing_s. Filtering in time only retimes the
+   motion: the path stays exactly the same, the ends stay at rest, and the
+   length is kept.
+"""
+
+import dataclasses
+from typing import Callable, Optional
+
+import numpy as np
+
+from robowriter_dmc import geometry
+
+# The clock of the time law: the controller's 500 Hz.
+_CLOCK_S = 0.002
+# On a curve at its speed cap, the share of the acceleration limit still
+# allowed along the path.
+_MIN_TANGENTIAL = 0.2
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SampledLaw:
+  """A time law tabulated on a uniform clock: s and ds/dt every `clock_s`."""
+  s: np.ndarray
+  speed: np.ndarray
+  clock_s: float = _CLOCK_S
+
+  @property
+  def length(self):
+    return float(self.s[-1])
+
+  @property
+  def duration_s(self):
+    return (len(self.s) - 1) * self.clock_s
+
+  def at(self, t):
+    """(s, ds/dt) at time t seconds from the start (clamped to the ends)."""
+    x = np.clip(t / self.clock_s, 0.0, len(self.s) - 1.0)
+    i = min(int(x), len(self.s) - 2)
+    f = x - i
+    return (self.s[i] + f * (self.s[i + 1] - self.s[i]),
+            self.speed[i] + f * (self.speed[i + 1] - self.speed[i]))
+
+
+def turning_angles(points):
+  """(N,) angle (rad) the path turns at each vertex; 0 at the ends."""
+  chords = np.diff(points, axis=0)
+  lengths = np.linalg.norm(chords, axis=1)
+  units = chords / np.maximum(lengths, 1e-15)[:, None]
+  cosine = np.clip(np.einsum("ij,ij->i", units[:-1], units[1:]), -1.0, 1.0)
+  return np.concatenate([[0.0], np.arccos(cosine), [0.0]])
+
+
+def curvature(points, window_m):
+  """(N,) curvature (1/m) at each vertex: the total turn within `window_m`
+  either side over the length of curve its vertices stand for."""
+  turn = turning_angles(points)
+  arc = geometry.cumulative_length(points)
+  turned = np.concatenate([[0.0], np.cumsum(turn)])
+  upper = np.searchsorted(arc, arc + window_m, side="right")
+  lower = np.searchsorted(arc, arc - window_m, side="left")
+  chord = np.median(np.diff(arc)) if len(arc) > 1 else 1.0
+  return (turned[upper] - turned[lower]) / (np.maximum(upper - lower, 1) * chord)
+
+
+def speed_caps(points, speed_mps, accel_mps2, junction_deviation_m, curvature_window_m,
+               extra_caps=None):
+  """(N,) largest speed (m/s) at each vertex of a path.
+
+  Args:
+    points: (N, 3) path, finely sampled.
+    speed_mps: the speed limit.
+    accel_mps2: the acceleration limit, also used sideways (v^2 kappa <= a).
+    junction_deviation_m: GRBL's cornering tolerance delta.
+    curvature_window_m: the curvature at a vertex is the total turn within
+      this distance either side, divided by the window's length: a polygonal
+      font's many small corners then read as the curve they stand for.
+    extra_caps: (N,) further caps, m/s, or None.
+  """
+  turn = turning_angles(points)
+  bend = curvature(points, curvature_window_m)
+  caps = np.minimum(speed_mps, np.sqrt(accel_mps2 / np.maximum(bend, 1e-12)))
+  # Junction deviation at every vertex: theta is the angle between the
+  # reversed incoming and the outgoing direction (pi on a straight line).
+  half_sine = np.sin((np.pi - turn) / 2)
+  corner = np.sqrt(accel_mps2 * junction_deviation_m * half_sine / np.maximum(1 - half_sine, 1e-12))
+  caps = np.minimum(caps, corner)
+  if extra_caps is not None:
+    caps = np.minimum(caps, extra_caps)
+  caps[[0, -1]] = 0.0
+  return caps
+
+
+def forward_backward(arc, caps, accel_mps2, bend=None):
+  """(N,) the fastest speeds under the caps that speed up and slow down within the limit.
+
+  Between vertices v^2 changes by at most 2 a_t ds. With the path's curvature
+  `bend` given, the tangential part shares the limit with the sideways one
+  (the friction circle): a_t = sqrt(a^2 - (v^2 kappa)^2), never below a fifth
+  of a, so a profile on a curve's speed cap can still leave it.
+  """
+  speed_squared = np.asarray(caps, dtype=float)**2
+  ds = np.diff(arc)
+  bend = np.zeros(len(speed_squared)) if bend is None else np.asarray(bend)
+
+  def tangential(i):
+    sideways = speed_squared[i] * bend[i]
+    return max(np.sqrt(max(accel_mps2**2 - sideways**2, 0.0)), _MIN_TANGENTIAL * accel_mps2)
+
+  for i in range(1, len(speed_squared)):
+    speed_squared[i] = min(speed_squared[i], speed_squared[i - 1] + 2 * tangential(i - 1) * ds[i - 1])
+  for i in range(len(speed_squared) - 2, -1, -1):
+    speed_squared[i] = min(speed_squared[i], speed_squared[i + 1] + 2 * tangential(i + 1) * ds[i])
+  return np.sqrt(speed_squared)
+
+
+def _box(values, width):
+  """Moving average over `width` samples, zeros outside: keeps the sum."""
+  if width <= 1:
+    return values
+  kernel = np.full(width, 1.0 / width)
+  return np.convolve(values, kernel)
+
+
+def time_law(arc, speed, smoothing_s, clock_s=_CLOCK_S):
+  """The `SampledLaw` that follows a speed profile along arc length, smoothed in time.
+
+  Args:
+    arc: (N,) arc length at each vertex, from 0, metres.
+    speed: (N,) planned speed at each vertex, m/s, zero at both ends.
+    smoothing_s: length of each of the two moving averages of the velocity.
+    clock_s: the law's time step.
+  """
+  if arc[-1] <= 0:
+    return SampledLaw(s=np.zeros(2), speed=np.zeros(2), clock_s=clock_s)
+  # Constant acceleration between vertices: time at each vertex, then s(t)
+  # exactly on the clock (s = s_i + v_i tau + a_i tau^2 / 2 within interval i).
+  ds = np.diff(arc)
+  mean = np.maximum(speed[:-1] + speed[1:], 1e-9) / 2
+  vertex_time = np.concatenate([[0.0], np.cumsum(ds / mean)])
+  accel = (speed[1:]**2 - speed[:-1]**2) / (2 * np.maximum(ds, 1e-15))
+  clock = np.arange(0.0, vertex_time[-1] + clock_s, clock_s)
+  i = np.clip(np.searchsorted(vertex_time, clock, side="right") - 1, 0, len(ds) - 1)
+  tau = np.minimum(clock - vertex_time[i], vertex_time[i + 1] - vertex_time[i])
+  s = np.minimum(arc[i] + speed[i] * tau + 0.5 * accel[i] * tau**2, arc[i + 1])
+  s[-1] = arc[-1]
+  velocity = np.diff(s) / clock_s  # mean velocity over each tick
+  width = max(1, int(round(smoothing_s / clock_s)))
+  velocity = _box(_box(velocity, width), width)
+  s = np.concatenate([[0.0], np.cumsum(velocity) * clock_s])
+  s[-1] = arc[-1]  # the filters keep the sum: this only removes rounding
+  # Speed at each tick: the mean of the ticks either side, zero at the ends.
+  at_ticks = np.concatenate([[0.0], (velocity[:-1] + velocity[1:]) / 2, [0.0]])
+  return SampledLaw(s=s, speed=at_ticks, clock_s=clock_s)
+
+
+@dataclasses.dataclass(frozen=True)
+class BlendedTiming:
+  """One look-ahead speed profile per stroke and per pen-up hop.
+
+  The defaults and why (docs/timing.md):
+
+  Attributes:
+    pen_speed_mps: pen-down speed limit. 0.2 m/s, near NextDraw's 178 mm/s
+      handwriting mode and AxiDraw's 200 mm/s maximum: the arm tracks it
+      within a few hundredths of a millimetre.
+    pen_accel_mps2: pen-down acceleration, along and across the path. 2 m/s^2,
+      between AxiDraw's 1 and the UR's own movel default of 1.2 doubled: the
+      servos follow it without visible error.
+    junction_deviation_m: cornering tolerance at sharp corners, GRBL's delta.
+      0.1 mm, between AxiDraw's 0.05 mm and NextDraw's 0.2 mm curve
+      tolerance: corners are taken slowly enough to stay sharp.
+    corner_tolerance_m: how far the path may leave a stroke's polygon
+      corners to round them. 0.2 mm, NextDraw's handwriting tolerance: a
+      Hershey 'O' (a polygon of 2-3 mm sides at 60 mm letters) becomes the
+      smooth curve it stands for, under the width of a pen's line.
+    sharp_corner_rad: joins that turn more than this (45 degrees) are corners
+      of the letter, kept sharp.
+    curvature_window_m: the span over which curvature is measured. 1 mm:
+      it averages out the sampling, not the shape.
+    travel_speed_mps: pen-up speed limit. 0.5 m/s (the issue's limit).
+    travel_accel_mps2: pen-up acceleration. 3 m/s^2: short hops are
+      acceleration-bound, and the arm carries only a pen.
+    travel_corner_m: radius of the rounded corners of a pen-up hop (lift,
+      across, down). 10 mm: the hop flows without stopping at its corners,
+      and the pen still comes down vertically onto the next stroke.
+    smoothing_s: each of the two moving averages on the velocity. 30 ms:
+      jerk at most 2 a / 0.03 s, continuous acceleration, at a cost of 60 ms
+      per move.
+    joint_speed_caps: optional function (N, 3) points -> (N,) m/s, the pen
+      speed at which the fastest joint reaches its limit there.
+  """
+  pen_speed_mps: float = 0.3
+  pen_accel_mps2: float = 3.0
+  junction_deviation_m: float = 1e-4
+  corner_tolerance_m: float = 2e-4
+  sharp_corner_rad: float = np.pi / 4
+  curvature_window_m: float = 0.001
+  travel_speed_mps: float = 0.5
+  travel_accel_mps2: float = 6.0
+  travel_corner_m: float = 0.05
+  smoothing_s: float = 0.02
+  joint_speed_caps: Optional[Callable] = None
+
+  def __post_init__(self):
+    for name in ("pen_speed_mps", "pen_accel_mps2", "junction_deviation_m", "corner_tolerance_m",
+                 "sharp_corner_rad", "curvature_window_m", "travel_speed_mps",
+                 "travel_accel_mps2", "smoothing_s"):
+      if not getattr(self, name) > 0:
+        raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+    if not self.travel_corner_m >= 0:
+      raise ValueError(f"travel_corner_m must be >= 0, got {self.travel_corner_m}")
+
+  def moves(self, pieces, pen_down, step_m, surface=None):
+    """[(points, law)]: the pieces of one stroke (or hop) joined into one paced path.
+
+    A pen-down path is put back onto `surface` (straight down, as the layout
+    was) after its corners are rounded, if a surface is given.
+    """
+    if pen_down:
+      # Round the joins between a stroke's segments (a Hershey glyph's
+      # polygon corners) within the tolerance, so the path itself is smooth;
+      # sharp corners stay and are taken at the junction-deviation speed.
+      path = geometry.round_corners(pieces, np.inf, step_m, self.corner_tolerance_m,
+                                    self.sharp_corner_rad)
+      if surface is not None:
+        path = surface.project(path[:, :2])
+      speed, accel = self.pen_speed_mps, self.pen_accel_mps2
+    else:
+      path = geometry.round_corners(pieces, self.travel_corner_m, step_m)
+      speed, accel = self.travel_speed_mps, self.travel_accel_mps2
+    extra = self.joint_speed_caps(path) if self.joint_speed_caps else None
+    caps = speed_caps(path, speed, accel, self.junction_deviation_m, self.curvature_window_m,
+                      extra)
+    arc = geometry.cumulative_length(path)
+    profile = forward_backward(arc, caps, accel, curvature(path, self.curvature_window_m))
+    return [(path, time_law(arc, profile, self.smoothing_s))]
