@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup fonts demo test clean
+.PHONY: setup fonts demo test bench clean
 
 setup: $(STAMP) fonts
 
@@ -30,6 +30,14 @@ demo: setup
 
 test: setup
 	$(BIN)/python -m pytest tests notebooks --nbval-lax -p no:cacheprovider
+
+# The benchmarks (not timed tests): bench-only packages, then the tables of
+# docs/motion.md and README.md.
+bench: setup
+	$(BIN)/pip install --quiet --disable-pip-version-check -r bench/environment.txt
+	$(BIN)/python bench/tasks.py
+	$(BIN)/python bench/layout.py
+	$(BIN)/python bench/motion.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

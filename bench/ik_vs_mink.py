@@ -6,8 +6,9 @@
 Both solvers start from the same pose (`ik.solve` at the first Cartesian
 target) and run in a purely kinematic closed loop at the control rate, no
 dynamics: each step computes joint velocities from the current joints and the
-plan's target at the end of the step, integrates q += dq dt, and measures the
-tip's distance to that target and the pen axis's tilt from vertical. Only the
+plan (see below for which instant each solver takes), integrates q += dq dt,
+and measures the tip's distance to the target at the end of the step and the
+pen axis's tilt from vertical. Only the
 joint-space approach is skipped; the window is the pen-down and pen-up
 Cartesian moves of the first `--seconds` of writing.
 
@@ -39,12 +40,12 @@ VelocityLimit, solved with daqp. The rows differ in how the pen is held:
 
 mink has no velocity feed-forward (a FrameTask takes a pose, not a twist);
 with gain 1 toward the end-of-step target none is needed in a kinematic loop,
-the step already asks for the whole move. Ours adds v* on top of K_p (p* - p)
-with K_p dt = 1, so here it lands about v* dt past the target (in the task the
-servos lag, which this loop does not model). Diagnostic rows: "lead v*dt"
-hands mink the target advanced by its velocity times dt, which reproduces
-that; "ours, no feed-forward" passes target_vel=None; "damping 1e-12" is
-mink's own default damping instead of ours.
+the step already asks for the whole move. Ours, as the task runs it, takes the
+plan at the step's start and adds its velocity: v* + K_p (p* - p) with
+K_p dt = 1 lands on the plan's position at the step's end too. Diagnostic
+rows: "lead v*dt" hands mink the target advanced by its velocity times dt
+(a step ahead); "ours, no feed-forward" passes target_vel=None (a step
+behind); "damping 1e-12" is mink's own default damping instead of ours.
 """
 
 import argparse
@@ -127,6 +128,8 @@ def _pen_down_quat(xmat):
 class _Ours:
   """`DifferentialIK` with its default parameters, kinematics from `PenKinematics`."""
 
+  current_target = True
+
   def __init__(self, env, feed_forward=True):
     self.name = "ours, DifferentialIK" + ("" if feed_forward else ", no feed-forward")
     self._kin = pen_kinematics.PenKinematics(env.physics, env.task.arm.joints,
@@ -154,6 +157,8 @@ class _Mink:
     lead: hand mink the target advanced by its velocity times dt.
     damping: mink's mu; lambda^2 of our damped least squares if None.
   """
+
+  current_target = False
 
   def __init__(self, env, axis_task, lead=False, damping=None):
     import mink  # pylint: disable=g-import-not-at-top
@@ -242,7 +247,10 @@ def _run(solver, kin, q0, positions, velocities, steps=None):
   q = np.array(q0, dtype=float)
   gc.collect()
   for k in range(steps):
-    dq, step_ns[k], setup_ns[k] = solver.step(q, positions[k + 1], velocities[k + 1])
+    # Ours, as the task runs it, takes the plan at the step's start and feeds
+    # its velocity forward; mink's deadbeat step takes the target at its end.
+    j = k if solver.current_target else k + 1
+    dq, step_ns[k], setup_ns[k] = solver.step(q, positions[j], velocities[j])
     q = q + dq * _DT_S
     speed_max = max(speed_max, float(np.abs(dq).max()))
     tip, _, axis, _ = kin.at(q)

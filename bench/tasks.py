@@ -7,11 +7,17 @@ controller, no rendering. Wall time is the stepping loop alone.
 """
 
 import argparse
-import json
+import os
 import platform
 
+# One core, one BLAS thread: the real-time factor is a single core's.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+if hasattr(os, "sched_setaffinity"):
+  os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+
+# pylint: disable=g-import-not-at-top,wrong-import-position
 import robowriter_dmc
-from robowriter_dmc import cli
+from robowriter_dmc import runner
 from robowriter_dmc import report
 
 _CASES = (("plane_name", {}), ("plane_text", {}), ("sphere_name", {}), ("sphere_text", {}),
@@ -31,7 +37,7 @@ def main():
   rows = []
   for task_name, kwargs in _CASES:
     env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
-    figures = report.evaluate(env.task, wall_time_s=cli.run_episode(env, progress=False))
+    figures = report.evaluate(env.task, wall_time_s=runner.run_episode(env).wall_s)
     label = task_name + "".join(f", {k}={v}" for k, v in kwargs.items())
     rows.append(dict(case=label, **figures))
   print(f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}")

@@ -9,7 +9,7 @@ import os
 import sys
 
 import robowriter_dmc
-from robowriter_dmc import cli
+from robowriter_dmc import runner
 from robowriter_dmc import export
 from robowriter_dmc import render
 from robowriter_dmc import report
@@ -29,7 +29,7 @@ def main():
     if only and task_name + suffix not in only:
       continue
     env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
-    wall = cli.run_episode(env, progress=False)
+    wall = runner.run_episode(env).wall_s
     stem = os.path.join(_OUT, task_name + suffix)
     export.save_image(render.render_task(env, "overview", 800, 600), stem + "_overview.png")
     export.save_image(render.render_task(env, "top_down", 800, 600), stem + "_top_down.png")

@@ -9,15 +9,12 @@
 import argparse
 import os
 import sys
-import time
-
-import numpy as np
-import tqdm
 
 from robowriter_dmc import export
 from robowriter_dmc import glyphs
 from robowriter_dmc import render
 from robowriter_dmc import report
+from robowriter_dmc import runner
 from robowriter_dmc import suite
 from robowriter_dmc.glyphs import hanzi
 
@@ -54,20 +51,6 @@ def _task_kwargs(args):
               radius=args.radius, timing=args.timing, convex=args.convex or None, font=args.font,
               height=args.height, wrap=args.wrap or None)
   return {k: v for k, v in keys.items() if v is not None}
-
-
-def run_episode(env, progress=True):
-  """Steps `env` with zero actions (the built-in controller) to its end; returns wall seconds."""
-  timestep = env.reset()
-  zero = np.zeros(env.action_spec().shape)
-  steps = int(np.ceil(env.task.plan.duration_s / env.control_timestep()))
-  started = time.perf_counter()
-  with tqdm.tqdm(total=steps, unit="step", disable=not progress, leave=False,
-                   mininterval=1.0) as bar:
-    while not timestep.last():
-      timestep = env.step(zero)
-      bar.update(1)
-  return time.perf_counter() - started
 
 
 def _fonts(action):
@@ -108,8 +91,8 @@ def main(argv=None):
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
-  wall = run_episode(env, progress=not args.quiet)
-  figures = report.evaluate(env.task, wall_time_s=wall)
+  run = runner.run_episode(env, progress=not args.quiet)
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
   stem = os.path.join(args.out, args.task)
   written = []
   for number, camera in enumerate(cameras):
@@ -121,9 +104,13 @@ def main(argv=None):
                    stem + "_report.json")
   written += [stem + "_paper.png", stem + "_report.json"]
   print(f"{args.task}: wrote {', '.join(written)}")
-  print(f"  simulated {figures['simulated_time_s']:.1f} s in {wall:.1f} s wall; pen down: "
+  print(f"  simulated {figures['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
         f"{figures['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "
         f"{figures['pen_down_line_error_rms_mm']:.3f} mm RMS from the planned line")
+  if not run.terminated:
+    print("robowriter: the episode hit its time limit before the arm was back and still",
+          file=sys.stderr)
+    return 1
   return 0
 
 

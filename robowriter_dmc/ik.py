@@ -12,7 +12,8 @@ caller computes positions and Jacobians (from MuJoCo, or anything else).
 The null-space projector uses the undamped pseudo-inverse J+: with the damped
 one, (I - J# J) leaks lambda^2 (J J^T + lambda^2 I)^-1 J of the posture motion
 into the tip, while I - J+ J is an exact projector, so the posture task never
-moves the tip. The axis rows (present when an axis target is given) align the pen axis a
+moves the tip. (In the code P J_r is two rows, along two directions normal to
+the pen: the same least-squares problem, with a full-rank J.) The axis rows (present when an axis target is given) align the pen axis a
 with a* and leave the spin about the pen free for the posture task.
 """
 
@@ -23,8 +24,11 @@ import numpy as np
 # The course brief's rest pose: elbow up, wrist down, pen over the writing area.
 REST_POSE = np.array([-1.57, -1.57, 1.57, -1.57, -1.57, 0.0])
 # Singular values below this fraction of the largest count as zero when the
-# null space is formed.
+# null space is formed (`pen_speed_limits`), and the vanishing damping of the
+# controller's null-space inverse: J J^T's entries are of order 0.1 to 1 (m,
+# and unit axis rows), so this is exact to 1e-12 away from singularities.
 _NULL_SPACE_RCOND = 1e-6
+_NULL_SPACE_DAMPING = 1e-12
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -64,24 +68,47 @@ class DifferentialIK:
     Returns:
       (n,) joint velocities, rad/s.
     """
-    error = self.position_gain_per_s * (np.asarray(target_pos) - tip_pos)
-    if target_vel is not None:
-      error = error + target_vel
-    jacobian = jac_pos
-    if target_axis is not None:
-      free_spin = np.eye(3) - np.outer(tip_axis, tip_axis)
-      jacobian = np.vstack([jac_pos, free_spin @ jac_rot])
-      error = np.concatenate(
-          [error, free_spin @ (self.axis_gain_per_s * np.cross(tip_axis, target_axis))])
-    # One SVD, J = U S V^T, gives both inverses: the damped one,
-    # V diag(s / (s^2 + lambda^2)) U^T, and the exact null-space projector
-    # I - V_r V_r^T over the singular values above the cut-off.
-    u, singular, vt = np.linalg.svd(jacobian)
-    task = vt[:len(singular)].T @ (singular / (singular**2 + self.damping**2) * (u.T @ error))
-    rank = int(np.sum(singular > _NULL_SPACE_RCOND * singular[0]))
-    row_space = vt[:rank]
+    # The task-space error in plain floats: a handful of numbers, each step.
+    gain = self.position_gain_per_s
+    (px, py, pz), (tx, ty, tz) = tip_pos.tolist(), target_pos.tolist()
+    vx, vy, vz = (0.0, 0.0, 0.0) if target_vel is None else target_vel.tolist()
+    error = [vx + gain * (tx - px), vy + gain * (ty - py), vz + gain * (tz - pz)]
+    if target_axis is None:
+      jacobian = jac_pos
+    else:
+      # Two rows, along directions normal to the pen: they span what
+      # P = I - a a^T keeps, so the least-squares problem is P's, and J stays
+      # full-rank away from singularities.
+      normal = _normal_basis(tip_axis)
+      (ax, ay, az), (bx, by, bz) = tip_axis.tolist(), target_axis.tolist()
+      k = self.axis_gain_per_s
+      turn = (k * (ay * bz - az * by), k * (az * bx - ax * bz), k * (ax * by - ay * bx))
+      (n0, n1, n2), (m0, m1, m2) = normal.tolist()
+      error += [n0 * turn[0] + n1 * turn[1] + n2 * turn[2], m0 * turn[0] + m1 * turn[1] + m2 * turn[2]]
+      jacobian = np.concatenate((jac_pos, normal @ jac_rot))
+    error = np.array(error)
+    # Both inverses from J J^T, in one batched solve: the damped one for the
+    # task, and one with a vanishing damping for the exact null-space
+    # projector I - J+ J.
+    gram = jacobian @ jacobian.T
+    rows = len(gram)
     posture = self.posture_gain_per_s * (self.rest_pose - q)
-    return task + posture - row_space.T @ (row_space @ posture)
+    systems = np.array((gram, gram))
+    diagonal = systems.reshape(2, -1)[:, ::rows + 1]
+    diagonal[0] += self.damping**2
+    diagonal[1] += _NULL_SPACE_DAMPING
+    solved = np.linalg.solve(systems, np.array((error, jacobian @ posture))[:, :, None])
+    return jacobian.T @ (solved[0, :, 0] - solved[1, :, 0]) + posture
+
+
+def _normal_basis(axis):
+  """(2, 3): two orthonormal directions normal to the unit vector `axis`
+  (Duff et al. 2017, "Building an orthonormal basis, revisited")."""
+  x, y, z = axis.tolist()
+  sign = 1.0 if z >= 0 else -1.0
+  a = -1.0 / (sign + z)
+  b = x * y * a
+  return np.array(((1.0 + sign * x * x * a, sign * b, -sign * x), (b, sign + y * y * a, -y)))
 
 
 def solve(kinematics, q_init, target_pos, target_axis=None, rest_pose=None,

@@ -45,11 +45,19 @@ class SampledLaw:
 
   def at(self, t):
     """(s, ds/dt) at time t seconds from the start (clamped to the ends)."""
-    x = np.clip(t / self.clock_s, 0.0, len(self.s) - 1.0)
+    x = min(max(t / self.clock_s, 0.0), len(self.s) - 1.0)
     i = min(int(x), len(self.s) - 2)
     f = x - i
-    return (self.s[i] + f * (self.s[i + 1] - self.s[i]),
-            self.speed[i] + f * (self.speed[i + 1] - self.speed[i]))
+    s, speed = self.s, self.speed
+    return (float(s[i] + f * (s[i + 1] - s[i])), float(speed[i] + f * (speed[i + 1] - speed[i])))
+
+  def accel(self, t):
+    """d2s/dt2 at time t: the speed's slope over the tick under way (0 outside)."""
+    x = t / self.clock_s
+    if not 0.0 <= x < len(self.s) - 1:
+      return 0.0
+    i = int(x)
+    return float((self.speed[i + 1] - self.speed[i]) / self.clock_s)
 
 
 def turning_angles(points):

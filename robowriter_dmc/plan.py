@@ -6,7 +6,9 @@ approach from and the return to the start pose, in joint space) and
 pen up while travelling). `Plan.at(t)` gives the target at any time.
 """
 
+import bisect
 import dataclasses
+import math
 from typing import Optional
 
 import numpy as np
@@ -41,7 +43,7 @@ def make_timing(name, **params):
     settings[matches[0]] = value
   return policy(**settings)
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(slots=True)  # made every control step: no frozen-init overhead
 class PlanSample:
   """What the plan asks for at one instant.
 
@@ -50,13 +52,15 @@ class PlanSample:
   Attributes:
     pen_down: whether the pen should be writing.
     tip_pos, tip_vel: pen-tip target (m) and its velocity (m/s), or None.
-    joint_pos, joint_vel: joint target (rad) and velocity (rad/s), or None.
+    joint_pos, joint_vel, joint_acc: joint target (rad), velocity (rad/s)
+      and acceleration (rad/s^2), or None.
   """
   pen_down: bool
   tip_pos: Optional[np.ndarray] = None
   tip_vel: Optional[np.ndarray] = None
   joint_pos: Optional[np.ndarray] = None
   joint_vel: Optional[np.ndarray] = None
+  joint_acc: Optional[np.ndarray] = None
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -72,8 +76,10 @@ class PathMove:
   pen_down: bool
 
   def __post_init__(self):
-    object.__setattr__(self, "_arc", geometry.cumulative_length(self.points))
-    object.__setattr__(self, "_tangents", geometry.vertex_tangents(self.points))
+    # Python lists: `at` runs every control step, on a handful of numbers.
+    object.__setattr__(self, "_arc", geometry.cumulative_length(self.points).tolist())
+    object.__setattr__(self, "_vertices", self.points.tolist())
+    object.__setattr__(self, "_tangents", geometry.vertex_tangents(self.points).tolist())
 
   @property
   def duration_s(self):
@@ -90,15 +96,16 @@ class PathMove:
   def at(self, t):
     s, speed = self.law.at(t)
     arc = self._arc
-    i = int(np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(arc) - 2))
+    i = min(max(bisect.bisect_right(arc, s) - 1, 0), len(arc) - 2)
     span = arc[i + 1] - arc[i]
-    if span <= 0:
-      return PlanSample(pen_down=self.pen_down, tip_pos=self.points[i], tip_vel=np.zeros(3))
-    f = min(max((s - arc[i]) / span, 0.0), 1.0)
-    position = self.points[i] + f * (self.points[i + 1] - self.points[i])
-    direction = (1 - f) * self._tangents[i] + f * self._tangents[i + 1]
-    direction /= max(np.sqrt(direction @ direction), 1e-12)
-    return PlanSample(pen_down=self.pen_down, tip_pos=position, tip_vel=direction * speed)
+    f = min(max((s - arc[i]) / span, 0.0), 1.0) if span > 0 else 0.0
+    (x0, y0, z0), (x1, y1, z1) = self._vertices[i], self._vertices[i + 1]
+    (u0, v0, w0), (u1, v1, w1) = self._tangents[i], self._tangents[i + 1]
+    u, v, w = u0 + f * (u1 - u0), v0 + f * (v1 - v0), w0 + f * (w1 - w0)
+    scale = speed / max(math.sqrt(u * u + v * v + w * w), 1e-12)
+    return PlanSample(pen_down=self.pen_down,
+                      tip_pos=np.array((x0 + f * (x1 - x0), y0 + f * (y1 - y0), z0 + f * (z1 - z0))),
+                      tip_vel=np.array((u * scale, v * scale, w * scale)))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -121,28 +128,67 @@ class JointMove:
     delta = np.asarray(self.q_end) - np.asarray(self.q_start)
     span = max(self.law.length, 1e-12)
     return PlanSample(pen_down=False, joint_pos=self.q_start + (s / span) * delta,
-                      joint_vel=delta * (speed / span))
+                      joint_vel=delta * (speed / span),
+                      joint_acc=delta * (self.law.accel(t) / span))
 
 
 class Plan:
-  """Moves played back to back from t = 0."""
+  """Moves played back to back from t = 0.
 
-  def __init__(self, moves):
+  Args:
+    moves: `PathMove`s and `JointMove`s.
+    clock_s: if given, the Cartesian samples at every multiple of it are
+      computed once here, and `at` looks them up: the same numbers, read
+      instead of computed on every control step.
+  """
+
+  def __init__(self, moves, clock_s=None):
     if not moves:
       raise ValueError("a plan needs at least one move")
     self.moves = tuple(moves)
     durations = [m.duration_s for m in self.moves]
-    self._starts = np.concatenate([[0.0], np.cumsum(durations)])
+    self._starts = np.concatenate([[0.0], np.cumsum(durations)]).tolist()
     self.duration_s = float(self._starts[-1])
+    self._clock_s = clock_s
+    self._table = self._tabulate(clock_s) if clock_s else None
+
+  def _tabulate(self, clock_s):
+    ticks = int(self.duration_s / clock_s) + 1
+    table = dict(move=np.zeros(ticks, int), position=np.zeros((ticks, 3)),
+                 velocity=np.zeros((ticks, 3)), cartesian=np.zeros(ticks, bool),
+                 pen_down=np.zeros(ticks, bool))
+    for tick in range(ticks):
+      k, sample = self._sample(tick * clock_s)
+      table["move"][tick] = k
+      if sample.tip_pos is not None:
+        table["cartesian"][tick] = True
+        table["position"][tick], table["velocity"][tick] = sample.tip_pos, sample.tip_vel
+        table["pen_down"][tick] = sample.pen_down
+    return table
 
   def move_index(self, t):
     """Index of the move under way at time t (the last one after the end)."""
-    return int(np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, len(self.moves) - 1))
+    return min(max(bisect.bisect_right(self._starts, t) - 1, 0), len(self.moves) - 1)
 
   def at(self, t):
     """The `PlanSample` at time t (seconds); holds the last target after the end."""
+    return self.locate(t)[1]
+
+  def locate(self, t):
+    """(index of the move under way, its `PlanSample`) at time t."""
+    if self._table is not None:
+      x = t / self._clock_s
+      tick = int(round(x))
+      table = self._table
+      if abs(x - tick) < 1e-6 and tick < len(table["move"]) and table["cartesian"][tick]:
+        return int(table["move"][tick]), PlanSample(
+            pen_down=bool(table["pen_down"][tick]), tip_pos=table["position"][tick],
+            tip_vel=table["velocity"][tick])
+    return self._sample(t)
+
+  def _sample(self, t):
     k = self.move_index(t)
-    return self.moves[k].at(t - self._starts[k])
+    return k, self.moves[k].at(t - self._starts[k])
 
   def pen_down_polylines(self):
     """The planned pen-down paths, one (N, 3) array per stroke."""

@@ -5,6 +5,7 @@ brief's orthographic projection, and measures how far a point is above it.
 """
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -24,8 +25,12 @@ class Plane:
     return np.tile([0.0, 0.0, 1.0], (len(np.atleast_2d(points)), 1))
 
   def signed_distance(self, points):
-    """(N,) metres above the surface (negative below it) of (N, 3) points."""
-    return np.atleast_2d(points)[:, 2] - self.height_m
+    """(N,) metres above the surface (negative below it) of (N, 3) points;
+    a float for one (3,) point."""
+    points = np.asarray(points)
+    if points.ndim == 1:
+      return float(points[2]) - self.height_m
+    return points[:, 2] - self.height_m
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,6 +84,11 @@ class Sphere:
     return self._side * offset / np.linalg.norm(offset, axis=1, keepdims=True)
 
   def signed_distance(self, points):
-    """(N,) metres from the surface of (N, 3) points, positive on the pen's side."""
-    distance = np.linalg.norm(np.atleast_2d(points) - np.asarray(self.centre, dtype=float), axis=1)
+    """(N,) metres from the surface of (N, 3) points, positive on the pen's side;
+    a float for one (3,) point."""
+    points = np.asarray(points)
+    if points.ndim == 1:  # the per-step case: plain floats are faster
+      (x, y, z), (cx, cy, cz) = points.tolist(), self.centre
+      return self._side * (math.sqrt((x - cx)**2 + (y - cy)**2 + (z - cz)**2) - self.radius_m)
+    distance = np.linalg.norm(points - np.asarray(self.centre, dtype=float), axis=1)
     return self._side * (distance - self.radius_m)

@@ -50,6 +50,10 @@ class UR5e(composer.Entity):
     bound = physics.bind(self._actuators)
     return -bound.biasprm[:, 2] / bound.gainprm[:, 0]
 
+  def servo_stiffness(self, physics):
+    """(6,) kp per servo, N m/rad."""
+    return physics.bind(self._actuators).gainprm[:, 0].copy()
+
   def configure_joints(self, physics, joint_pos):
     """Puts the arm at rest at `joint_pos` (rad), servos aimed there."""
     physics.bind(self._joints).qpos = joint_pos

@@ -27,14 +27,22 @@ class TipRecorder:
 
   def clear(self):
     self._size = 0
+    self._capacity = _INITIAL_CAPACITY
     self._data = {k: np.zeros((_INITIAL_CAPACITY, w)) for k, w in self._WIDTHS.items()}
+    self._columns = [self._data[k] for k in self._WIDTHS]
 
-  def append(self, **sample):
-    if self._size == len(self._data["time"]):
+  def append(self, time, tip, target, pen_down, move, surface_distance, pen_axis, joint_pos,
+             joint_vel):
+    """Records one step (the fields above, in that order)."""
+    if self._size == self._capacity:
       self._data = {k: np.concatenate([v, np.zeros_like(v)]) for k, v in self._data.items()}
-    for key, value in sample.items():
-      self._data[key][self._size] = value
-    self._size += 1
+      self._columns = [self._data[k] for k in self._WIDTHS]
+      self._capacity *= 2
+    row = self._size
+    for column, value in zip(self._columns, (time, tip, target, pen_down, move, surface_distance,
+                                             pen_axis, joint_pos, joint_vel)):
+      column[row] = value
+    self._size = row + 1
 
   def __len__(self):
     return self._size

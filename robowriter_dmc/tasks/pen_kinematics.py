@@ -7,6 +7,14 @@ import mujoco
 import numpy as np
 
 
+def as_slice(indices):
+  """A slice for consecutive indices (cheaper to index with), else the array."""
+  indices = np.asarray(indices)
+  if len(indices) and np.array_equal(indices, np.arange(indices[0], indices[0] + len(indices))):
+    return slice(int(indices[0]), int(indices[0]) + len(indices))
+  return indices
+
+
 class PenKinematics:
   """Kinematics of the pen tip site with respect to the arm's joints.
 
@@ -19,11 +27,11 @@ class PenKinematics:
   def __init__(self, physics, joints, tip_site):
     self._model = physics.model.ptr
     self._scratch = mujoco.MjData(self._model)
-    self.qpos_index = np.array(physics.bind(joints).qposadr)
-    self.dof_index = np.array(physics.bind(joints).dofadr)
+    self.qpos_index = as_slice(physics.bind(joints).qposadr)
+    self.dof_index = as_slice(physics.bind(joints).dofadr)
     self.site_id = int(physics.bind(tip_site).element_id)
-    self._jac_pos = np.zeros((3, self._model.nv))
-    self._jac_rot = np.zeros((3, self._model.nv))
+    self._jacobian = np.zeros((6, self._model.nv))  # positional rows, then rotational
+    self._all_dofs = self.dof_index == slice(0, self._model.nv)
 
   def read(self, data):
     """(tip_pos, jac_pos, pen_axis, jac_rot) from `data` whose kinematics are current.
@@ -31,10 +39,10 @@ class PenKinematics:
     The axis is the pen's direction from flange to tip (unit vector); the
     Jacobians are (3, n) over the arm's joints.
     """
-    mujoco.mj_jacSite(self._model, data, self._jac_pos, self._jac_rot, self.site_id)
-    axis = data.site_xmat[self.site_id].reshape(3, 3)[:, 2]
-    return (data.site_xpos[self.site_id].copy(), self._jac_pos[:, self.dof_index].copy(),
-            axis.copy(), self._jac_rot[:, self.dof_index].copy())
+    mujoco.mj_jacSite(self._model, data, self._jacobian[:3], self._jacobian[3:], self.site_id)
+    jacobian = self._jacobian.copy() if self._all_dofs else self._jacobian[:, self.dof_index]
+    axis = data.site_xmat[self.site_id, 2::3].copy()  # the site frame's z column
+    return data.site_xpos[self.site_id].copy(), jacobian[:3], axis, jacobian[3:]
 
   def at(self, joint_pos):
     """Like `read`, for the arm at `joint_pos` (rad), on a scratch copy of the state."""
@@ -42,3 +50,9 @@ class PenKinematics:
     mujoco.mj_kinematics(self._model, self._scratch)
     mujoco.mj_comPos(self._model, self._scratch)
     return self.read(self._scratch)
+
+  def tip_at(self, joint_pos):
+    """(3,) tip position for the arm at `joint_pos` (rad): forward kinematics only."""
+    self._scratch.qpos[self.qpos_index] = joint_pos
+    mujoco.mj_kinematics(self._model, self._scratch)
+    return self._scratch.site_xpos[self.site_id].copy()

@@ -15,6 +15,7 @@ from dm_control import composer
 from dm_control import mjcf
 from dm_control.composer.observation import observable
 from dm_control.utils import rewards
+import mujoco
 import numpy as np
 from dm_env import specs
 
@@ -35,7 +36,7 @@ CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
 PEN_MODES = ("vertical", "normal")
 _PEN_DOWN_AXIS = np.array([0.0, 0.0, -1.0])
 # The UR5e's joints reach pi rad/s; planned motion keeps a quarter in reserve.
-_JOINT_SPEED_LIMIT_RADPS = 0.75 * np.pi
+JOINT_SPEED_LIMIT_RADPS = 0.75 * np.pi
 # Joint-space approach and return: the fastest joint's speed and acceleration
 # (within the limit above), the smoothing of the profile, and its resolution.
 _JOINT_SPEED_RADPS = 2.0
@@ -146,39 +147,53 @@ class WritingTask(composer.Task):
     self._arm.configure_joints(physics, ur5e.START_POSE)
     if self._bound_physics is not physics:
       self._kinematics = pen_kinematics.PenKinematics(physics, self._arm.joints, self._pen.tip_site)
-      self._actuator_ids = np.array(physics.bind(self._arm.actuators).element_id)
+      self._actuator_ids = pen_kinematics.as_slice(physics.bind(self._arm.actuators).element_id)
       self._velocity_lead_s = self._arm.servo_velocity_lead_s(physics)
+      self._step_and_lead_s = CONTROL_TIMESTEP_S + self._velocity_lead_s
+      self._stiffness = self._arm.servo_stiffness(physics)
+      self._data = physics.data.ptr
       self._bound_physics = physics
     self._recorder.clear()
     self._done = False
     self._update_target(0.0)
 
   def before_step(self, physics, action, random_state):
-    data = physics.data.ptr
+    data = self._data
     kin = self._kinematics
-    sample = self._update_target(data.time + self.control_timestep)
+    # The plan now: the IK closes the error to it and feeds its velocity
+    # forward, which lands the tip on the plan's position at the step's end.
+    sample = self._update_target(data.time)
     if sample.joint_pos is not None:
-      joint_target, joint_vel = sample.joint_pos, sample.joint_vel
+      # Joint space: the velocity fed forward as below, and the acceleration
+      # too (the torque M qdd it takes, over the servo stiffness).
+      torque = np.zeros(physics.model.nv)
+      accel = np.zeros(physics.model.nv)
+      accel[kin.dof_index] = sample.joint_acc
+      mujoco.mj_mulM(physics.model.ptr, data, torque, accel)
+      ctrl = (sample.joint_pos + self._step_and_lead_s * sample.joint_vel +
+              torque[kin.dof_index] / self._stiffness)
     else:
       q = data.qpos[kin.qpos_index]
       tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
+      axis = _PEN_DOWN_AXIS if self._pen_mode == "vertical" else self._pen_axis(sample.tip_pos)
       joint_vel = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
-                                          tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
-      joint_target = q + joint_vel * self.control_timestep
-    offset = np.clip(action, -_ACTION_LIMIT_RAD, _ACTION_LIMIT_RAD)
-    data.ctrl[self._actuator_ids] = joint_target + self._velocity_lead_s * joint_vel + offset
+                                          tip_axis, jac_rot, axis)
+      # Aim at q + dq dt, led by kv/kp dq to feed the velocity forward.
+      ctrl = q + self._step_and_lead_s * joint_vel
+    if action.any():
+      ctrl += np.clip(action, -_ACTION_LIMIT_RAD, _ACTION_LIMIT_RAD)
+    data.ctrl[self._actuator_ids] = ctrl
 
   def after_step(self, physics, random_state):
-    data = physics.data.ptr
+    data = self._data
     kin = self._kinematics
     tip = data.site_xpos[kin.site_id]
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
-    self._recorder.append(time=data.time, tip=tip, target=self._target_pos,
-                          pen_down=float(self._pen_down), move=self._move_index,
-                          surface_distance=self._surface.signed_distance(tip)[0],
-                          pen_axis=data.site_xmat[kin.site_id].reshape(3, 3)[:, 2],
-                          joint_pos=q, joint_vel=qd)
+    # Positional: this runs every step (fields as in `ink.TipRecorder`).
+    self._recorder.append(data.time, tip, self._target_pos, self._pen_down, self._move_index,
+                          self._surface.signed_distance(tip), data.site_xmat[kin.site_id, 2::3],
+                          q, qd)
     self._done = (data.time >= self._plan.duration_s and
                   np.abs(q - ur5e.START_POSE).max() < _AT_REST_RAD and
                   np.abs(qd).max() < _AT_REST_RADPS)
@@ -270,7 +285,7 @@ class WritingTask(composer.Task):
     def caps(points):
       axes = _PEN_DOWN_AXIS if self._pen_mode == "vertical" else -self._surface.normal(points)
       limits, state["q"] = ik_lib.pen_speed_limits(self._kinematics.at, state["q"], points,
-                                                    _JOINT_SPEED_LIMIT_RADPS, axes)
+                                                    JOINT_SPEED_LIMIT_RADPS, axes)
       return limits
     return caps
 
@@ -280,7 +295,7 @@ class WritingTask(composer.Task):
     q_first = ik_lib.solve(self._kinematics.at, ik_lib.REST_POSE, start, self._pen_axis(start))
     q_last = ik_lib.solve(self._kinematics.at, q_first, end, self._pen_axis(end))
     return plan_lib.Plan([self._joint_move(ur5e.START_POSE, q_first), *self._strokes,
-                          self._joint_move(q_last, ur5e.START_POSE)])
+                          self._joint_move(q_last, ur5e.START_POSE)], clock_s=CONTROL_TIMESTEP_S)
 
   @staticmethod
   def _joint_move(q_start, q_end):
@@ -294,13 +309,14 @@ class WritingTask(composer.Task):
     return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end), law=law)
 
   def _update_target(self, t):
-    sample = self._plan.at(t)
+    """Samples the plan at t; the recorded target is where it will be a step later."""
+    self._move_index, sample = self._plan.locate(t)
     if sample.tip_pos is not None:
-      self._target_pos = sample.tip_pos
+      self._target_pos = sample.tip_pos + CONTROL_TIMESTEP_S * sample.tip_vel
     else:
-      self._target_pos = self._kinematics.at(sample.joint_pos)[0]
+      self._target_pos = self._kinematics.tip_at(sample.joint_pos +
+                                                 CONTROL_TIMESTEP_S * sample.joint_vel)
     self._pen_down = sample.pen_down
-    self._move_index = self._plan.move_index(t)
     return sample
 
   def _make_observables(self):

@@ -1,0 +1,148 @@
+"""The motion benchmark: writing time, accuracy and speed, against TOPP-RA's bound and mink.
+
+    make bench                       # installs bench/environment.txt, then runs this
+    .venv/bin/python bench/motion.py [--json out/bench_motion.json] [--plot docs/images/stroke_speed.png]
+
+For the four tasks with their default content, under the look-ahead timing
+("blended", the default) and the brief's minimum jerk: the simulated episode
+time and its pen-down part, wall time and real-time factor of the whole loop
+(planner + IK + physics + ink, no rendering, `runner.run_episode`), the tip's
+distance to the planned line and to the surface while writing, and the
+fastest joint, all measured from the simulation. For the blended plans, the
+time-optimal (TOPP-RA) pen-down time of the same paths under the same limits
+(pen speed, acceleration, joint speed), a lower bound, and our ratio to it.
+Then our IK step against mink's on the same targets (bench/ik_vs_mink.py).
+"""
+
+import argparse
+import os
+import platform
+import sys
+
+# One core, one BLAS thread: the real-time factor is a single core's.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+if hasattr(os, "sched_setaffinity"):
+  os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+
+import numpy as np  # noqa: E402  pylint: disable=g-import-not-at-top,wrong-import-position
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), os.pardir))
+# pylint: disable=g-import-not-at-top,wrong-import-position
+import robowriter_dmc
+from robowriter_dmc import export
+from robowriter_dmc import lookahead
+from robowriter_dmc import plan as plan_lib
+from robowriter_dmc import report
+from robowriter_dmc import runner
+from robowriter_dmc.tasks import writing
+from bench import ik_vs_mink
+from bench import toppra_bound
+
+_TASKS = ("plane_name", "plane_text", "sphere_name", "sphere_text")
+_TIMINGS = ("blended", "minjerk")
+_STROKE = 14  # the stroke whose speed profile is plotted (a '2' of the student ID)
+
+
+def _pen_down_s(plan):
+  return sum(m.duration_s for m in plan.moves if isinstance(m, plan_lib.PathMove) and m.pen_down)
+
+
+def _measure(task_name, timing):
+  env = robowriter_dmc.load(task_name, task_kwargs={"timing": timing})
+  run = runner.run_episode(env)
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  return env, dict(task=task_name, timing=timing, episode_s=run.simulated_s,
+                   pen_down_s=_pen_down_s(env.task.plan), wall_s=run.wall_s,
+                   real_time_factor=run.real_time_factor,
+                   line_rms_mm=figures["pen_down_line_error_rms_mm"],
+                   line_max_mm=figures["pen_down_line_error_max_mm"],
+                   surface_max_mm=figures["pen_down_surface_error_max_mm"],
+                   joint_speed_max_radps=figures["joint_speed_max_radps"])
+
+
+def _bound(task_name):
+  """TOPP-RA's pen-down time for the blended plan's paths, under its limits."""
+  limits = lookahead.BlendedTiming()
+  strokes = toppra_bound.plan_joint_paths(task_name)
+  return toppra_bound.path_time_lower_bound(strokes, limits.pen_speed_mps, limits.pen_accel_mps2,
+                                            writing.JOINT_SPEED_LIMIT_RADPS)
+
+
+def _stroke_speeds(env, stroke):
+  """(t, measured tip speed) over the `stroke`-th pen-down run of the record."""
+  record = env.task.tip_record()
+  down = record["pen_down"] > 0.5
+  edges = np.flatnonzero(np.diff(np.concatenate([[0], down.astype(int), [0]])))
+  start, stop = edges[2 * stroke], edges[2 * stroke + 1]
+  tip, time = record["tip"][start - 1:stop + 1], record["time"][start - 1:stop + 1]
+  speed = np.linalg.norm(np.diff(tip, axis=0), axis=1) / np.diff(time)
+  return time[1:] - time[1], speed
+
+
+def _plot(envs, path):
+  from matplotlib import pyplot as plt  # pylint: disable=g-import-not-at-top
+  figure, axes = plt.subplots(figsize=(8, 3.2), dpi=120)
+  for timing, style in (("minjerk", "C1"), ("blended", "C0")):
+    t, speed = _stroke_speeds(envs[timing], _STROKE)
+    axes.plot(t, 1e3 * speed, style, lw=1.5, label=f"{timing}: {t[-1]:.2f} s")
+  axes.set_xlabel("time since the pen came down (s)")
+  axes.set_ylabel("tip speed (mm/s)")
+  axes.set_title(f"plane_name, stroke {_STROKE}: measured tip speed, minimum jerk vs look-ahead")
+  axes.legend()
+  axes.grid(alpha=0.3)
+  figure.tight_layout()
+  with export.atomic_path(path) as temporary:
+    figure.savefig(temporary, format="png")
+  plt.close(figure)
+
+
+def _table(rows):
+  lines = ["| task | timing | episode s | pen-down s | TOPP-RA bound s | ratio | wall s | "
+           "x real time | line RMS mm | line max mm | surface max mm | joint max rad/s |",
+           "|---" * 12 + "|"]
+  for r in rows:
+    bound = f"{r['bound_s']:.1f}" if "bound_s" in r else ""
+    ratio = f"{r['pen_down_s'] / r['bound_s']:.2f}" if "bound_s" in r else ""
+    lines.append(f"| {r['task']} | {r['timing']} | {r['episode_s']:.1f} | {r['pen_down_s']:.1f} | "
+                 f"{bound} | {ratio} | {r['wall_s']:.2f} | {r['real_time_factor']:.0f} | "
+                 f"{r['line_rms_mm']:.3f} | {r['line_max_mm']:.3f} | {r['surface_max_mm']:.3f} | "
+                 f"{r['joint_speed_max_radps']:.2f} |")
+  return "\n".join(lines)
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument("--json", default="out/bench_motion.json")
+  parser.add_argument("--plot", default="docs/images/stroke_speed.png")
+  args = parser.parse_args()
+  rows, plot_envs = [], {}
+  for task_name in _TASKS:
+    for timing in _TIMINGS:
+      env, row = _measure(task_name, timing)
+      if timing == "blended":
+        row["bound_s"] = _bound(task_name)
+      rows.append(row)
+      if task_name == "plane_name":
+        plot_envs[timing] = env
+      print(f"{task_name} {timing}: {row['episode_s']:.1f} s simulated", file=sys.stderr)
+  _plot(plot_envs, args.plot)
+  print(f"machine: {platform.machine()}, {os.cpu_count()} cores, python "
+        f"{platform.python_version()}, numpy {np.__version__}\n")
+  print(_table(rows))
+  minjerk = {r["task"]: r for r in rows if r["timing"] == "minjerk"}
+  for r in rows:
+    if r["timing"] == "blended":
+      print(f"\n{r['task']}: blended / minjerk episode time "
+            f"{r['episode_s'] / minjerk[r['task']]['episode_s']:.2f}", end="")
+  ik_rows, _ = ik_vs_mink._benchmark("plane_name", {}, 20.0, False)  # pylint: disable=protected-access
+  print("\n\nIK step on plane_name's targets (kinematic loop, 10,000 steps):\n")
+  print("| solver | median step us | tip RMS mm | step ours/this | RMS ours/this |")
+  print("|---|---|---|---|---|")
+  for r in ik_rows:
+    print(f"| {r['solver']} | {r['step_median_us']:.1f} | {r['tip_error_rms_mm']:.4f} | "
+          f"{r['step_ratio_ours_over']:.2f} | {r['rms_ratio_ours_over']:.2f} |")
+  export.save_json(dict(motion=rows, ik=ik_rows), args.json)
+
+
+if __name__ == "__main__":
+  main()
