@@ -40,7 +40,7 @@ from bench import toppra_bound
 
 _TASKS = ("plane_name", "plane_text", "sphere_name", "sphere_text")
 _TIMINGS = ("blended", "minjerk")
-_STROKE = 14  # the stroke whose speed profile is plotted (a '2' of the student ID)
+_STROKE = 14  # the stroke whose speed profile is plotted: the last of 昂
 
 
 def _pen_down_s(plan):
@@ -87,7 +87,7 @@ def _plot(envs, path):
     axes.plot(t, 1e3 * speed, style, lw=1.5, label=f"{timing}: {t[-1]:.2f} s")
   axes.set_xlabel("time since the pen came down (s)")
   axes.set_ylabel("tip speed (mm/s)")
-  axes.set_title(f"plane_name, stroke {_STROKE}: measured tip speed, minimum jerk vs look-ahead")
+  axes.set_title(f"plane_name, stroke {_STROKE} (the last of U+6602): measured tip speed")
   axes.legend()
   axes.grid(alpha=0.3)
   figure.tight_layout()
@@ -110,11 +110,17 @@ def _table(rows):
   return "\n".join(lines)
 
 
+def _warm_up():
+  """One short episode first: imports, caches and allocator settle before timing."""
+  runner.run_episode(robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi"}))
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument("--json", default="out/bench_motion.json")
   parser.add_argument("--plot", default="docs/images/stroke_speed.png")
   args = parser.parse_args()
+  _warm_up()
   rows, plot_envs = [], {}
   for task_name in _TASKS:
     for timing in _TIMINGS:

@@ -30,10 +30,16 @@ _COLUMNS = (("simulated_time_s", "simulated s", "{:.1f}"), ("wall_time_s", "wall
             ("joint_speed_max_radps", "joint speed max rad/s", "{:.2f}"))
 
 
+def _warm_up():
+  """One short episode first: imports, caches and allocator settle before timing."""
+  runner.run_episode(robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi"}))
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument("--json", help="also write the figures to this JSON file")
   args = parser.parse_args()
+  _warm_up()
   rows = []
   for task_name, kwargs in _CASES:
     env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
