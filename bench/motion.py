@@ -56,8 +56,10 @@ def _measure(task_name, timing):
                    real_time_factor=run.real_time_factor,
                    line_rms_mm=figures["pen_down_line_error_rms_mm"],
                    line_max_mm=figures["pen_down_line_error_max_mm"],
+                   surface_rms_mm=figures["pen_down_surface_error_rms_mm"],
                    surface_max_mm=figures["pen_down_surface_error_max_mm"],
-                   joint_speed_max_radps=figures["joint_speed_max_radps"])
+                   joint_speed_max_radps=figures["joint_speed_max_radps"],
+                   writing_joint_accel_max_radps2=figures["pen_down_joint_accel_max_radps2"])
 
 
 def _bound(task_name):
@@ -98,15 +100,17 @@ def _plot(envs, path):
 
 def _table(rows):
   lines = ["| task | timing | episode s | pen-down s | TOPP-RA bound s | ratio | wall s | "
-           "x real time | line RMS mm | line max mm | surface max mm | joint max rad/s |",
-           "|---" * 12 + "|"]
+           "x real time | line RMS mm | line max mm | surface RMS mm | surface max mm | "
+           "joint max rad/s | joint accel max rad/s^2 (pen down) |",
+           "|---" * 14 + "|"]
   for r in rows:
     bound = f"{r['bound_s']:.1f}" if "bound_s" in r else ""
     ratio = f"{r['pen_down_s'] / r['bound_s']:.2f}" if "bound_s" in r else ""
     lines.append(f"| {r['task']} | {r['timing']} | {r['episode_s']:.1f} | {r['pen_down_s']:.1f} | "
                  f"{bound} | {ratio} | {r['wall_s']:.2f} | {r['real_time_factor']:.0f} | "
-                 f"{r['line_rms_mm']:.3f} | {r['line_max_mm']:.3f} | {r['surface_max_mm']:.3f} | "
-                 f"{r['joint_speed_max_radps']:.2f} |")
+                 f"{r['line_rms_mm']:.3f} | {r['line_max_mm']:.3f} | {r['surface_rms_mm']:.3f} | "
+                 f"{r['surface_max_mm']:.3f} | {r['joint_speed_max_radps']:.2f} | "
+                 f"{r['writing_joint_accel_max_radps2']:.1f} |")
   return "\n".join(lines)
 
 

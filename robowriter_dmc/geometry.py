@@ -230,3 +230,27 @@ def round_corners(polylines, radius, step, tolerance=None, max_turn=_MAX_ROUNDED
       a, b = out[-1][-1], _between(pieces[k + 1], cuts[k], lengths[k + 1])[0]
       out.append(sample_segment(np.stack([a, piece[-1], b]), step))
   return join_polylines(out)
+
+
+def smooth(points, sigma, step):
+  """A polyline smoothed by a Gaussian of `sigma` along it, its ends kept.
+
+  The polyline is resampled every `step`, each coordinate convolved with the
+  Gaussian (cut at 3 sigma, or at the polyline's own length if shorter), and
+  the ends handled by point reflection (p(-s) = 2 p(0) - p(s)), which keeps
+  both end points and the direction the path leaves them in. Curvature
+  becomes continuous; a curve of curvature kappa moves by about
+  sigma^2 kappa / 2.
+  """
+  points = resample(points, step)
+  half = min(int(np.ceil(3 * sigma / step)), len(points) - 2)
+  if half < 1 or sigma <= 0:
+    return points
+  offsets = np.arange(-half, half + 1) * step
+  kernel = np.exp(-0.5 * (offsets / sigma)**2)
+  kernel /= kernel.sum()
+  head = 2 * points[0] - points[half:0:-1]
+  tail = 2 * points[-1] - points[-2:-half - 2:-1]
+  padded = np.concatenate([head, points, tail])
+  return np.stack([np.convolve(padded[:, k], kernel, mode="valid") for k in range(points.shape[1])],
+                  axis=1)

@@ -193,7 +193,10 @@ class BlendedTiming:
       Hershey 'O' (a polygon of 2-3 mm sides at 60 mm letters) becomes the
       smooth curve it stands for, under the width of a pen's line.
     sharp_corner_rad: joins that turn more than this (45 degrees) are corners
-      of the letter, kept sharp.
+      of the letter: kept sharp, and the pen stops on them.
+    path_smoothing_m: the Gaussian's sigma that smooths each stretch between
+      stops. 0.5 mm: curvature becomes continuous, and a curve of 5 mm radius
+      moves by 0.025 mm.
     curvature_window_m: the span over which curvature is measured. 1 mm:
       it averages out the sampling, not the shape.
     travel_speed_mps: pen-up speed limit. 0.5 m/s (the issue's limit).
@@ -213,6 +216,7 @@ class BlendedTiming:
   junction_deviation_m: float = 1e-4
   corner_tolerance_m: float = 2e-4
   sharp_corner_rad: float = np.pi / 4
+  path_smoothing_m: float = 0.0005
   curvature_window_m: float = 0.001
   travel_speed_mps: float = 0.5
   travel_accel_mps2: float = 6.0
@@ -222,7 +226,7 @@ class BlendedTiming:
 
   def __post_init__(self):
     for name in ("pen_speed_mps", "pen_accel_mps2", "junction_deviation_m", "corner_tolerance_m",
-                 "sharp_corner_rad", "curvature_window_m", "travel_speed_mps",
+                 "sharp_corner_rad", "path_smoothing_m", "curvature_window_m", "travel_speed_mps",
                  "travel_accel_mps2", "smoothing_s"):
       if not getattr(self, name) > 0:
         raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
@@ -230,26 +234,37 @@ class BlendedTiming:
       raise ValueError(f"travel_corner_m must be >= 0, got {self.travel_corner_m}")
 
   def moves(self, pieces, pen_down, step_m, surface=None):
-    """[(points, law)]: the pieces of one stroke (or hop) joined into one paced path.
+    """[(points, law)]: a stroke (or hop) as paced paths, one per stretch between stops.
 
-    A pen-down path is put back onto `surface` (straight down, as the layout
-    was) after its corners are rounded, if a surface is given.
+    A stroke's joins are rounded within the tolerance, unless they are sharp
+    corners: there the pen stops, and each stretch between stops is paced on
+    its own, from rest to rest, so the velocity never jumps. A pen-down path
+    is put back onto `surface` (straight down, as the layout was) after its
+    corners are rounded, if a surface is given.
     """
     if pen_down:
-      # Round the joins between a stroke's segments (a Hershey glyph's
-      # polygon corners) within the tolerance, so the path itself is smooth;
-      # sharp corners stay and are taken at the junction-deviation speed.
       path = geometry.round_corners(pieces, np.inf, step_m, self.corner_tolerance_m,
                                     self.sharp_corner_rad)
-      if surface is not None:
-        path = surface.project(path[:, :2])
       speed, accel = self.pen_speed_mps, self.pen_accel_mps2
+      corners = np.flatnonzero(turning_angles(path) > self.sharp_corner_rad)
+      stretches = np.split(np.arange(len(path)), corners)
+      # Each stretch ends where the next begins: the corner vertex is shared.
+      paths = [path[np.r_[piece, piece[-1] + 1] if k < len(corners) else piece]
+               for k, piece in enumerate(stretches)]
+      # A little smoothing makes each stretch's curvature continuous (the
+      # curves' joins are only tangent-continuous), so the acceleration is too.
+      paths = [geometry.smooth(p, self.path_smoothing_m, step_m) for p in paths]
+      if surface is not None:
+        paths = [surface.project(p[:, :2]) for p in paths]
     else:
-      path = geometry.round_corners(pieces, self.travel_corner_m, step_m)
+      paths = [geometry.round_corners(pieces, self.travel_corner_m, step_m)]
       speed, accel = self.travel_speed_mps, self.travel_accel_mps2
+    return [(p, self._law(p, speed, accel)) for p in paths]
+
+  def _law(self, path, speed, accel):
     extra = self.joint_speed_caps(path) if self.joint_speed_caps else None
     caps = speed_caps(path, speed, accel, self.junction_deviation_m, self.curvature_window_m,
                       extra)
     arc = geometry.cumulative_length(path)
     profile = forward_backward(arc, caps, accel, curvature(path, self.curvature_window_m))
-    return [(path, time_law(arc, profile, self.smoothing_s))]
+    return time_law(arc, profile, self.smoothing_s)

@@ -35,6 +35,14 @@ def distance_to_polylines(points, polylines):
   return best
 
 
+def _joint_accel_max(record, mask):
+  """Largest joint acceleration (rad/s^2) over the masked steps, from the recorded speeds."""
+  if len(record["time"]) < 2:
+    return 0.0
+  accel = np.diff(record["joint_vel"], axis=0) / np.diff(record["time"])[:, None]
+  return float(np.abs(accel[mask[1:]]).max(initial=0.0))
+
+
 def evaluate(task, wall_time_s=None):
   """The figures of one finished (or running) episode, as a JSON-ready dict.
 
@@ -55,10 +63,13 @@ def evaluate(task, wall_time_s=None):
       "simulated_time_s": sim_time,
       "plan_duration_s": task.plan.duration_s,
       "steps": int(len(record["time"])),
+      "pen_down_surface_error_rms_mm": 1e3 * float(np.sqrt(np.mean(surface_error**2))),
       "pen_down_surface_error_max_mm": 1e3 * float(surface_error.max(initial=0.0)),
       "pen_down_line_error_rms_mm": 1e3 * float(np.sqrt(np.mean(line_error**2))),
       "pen_down_line_error_max_mm": 1e3 * float(line_error.max(initial=0.0)),
       "joint_speed_max_radps": float(np.abs(record["joint_vel"]).max(initial=0.0)),
+      "pen_down_joint_speed_max_radps": float(np.abs(record["joint_vel"][pen_down]).max(initial=0.0)),
+      "pen_down_joint_accel_max_radps2": _joint_accel_max(record, pen_down),
       "ink_polylines": len(ink),
       "planned_strokes": len(task.plan_polylines()),
       "ink_length_m": float(sum(geometry.polyline_length(p) for p in ink)),

@@ -60,7 +60,8 @@ _SETTINGS = {
 }
 # ...and the timing policy's parameters by short name.
 _TIMING_PARAMS = ("pen_speed", "pen_accel", "travel_speed", "travel_accel", "junction_deviation",
-                  "corner_tolerance", "sharp_corner", "curvature_window", "travel_corner",
+                  "corner_tolerance", "sharp_corner", "path_smoothing", "curvature_window",
+                  "travel_corner",
                   "smoothing", "min_move")
 
 

@@ -104,3 +104,13 @@ def test_a_hairpin_is_rounded_tightly_without_a_loop():
 
 
 # Integrity and installation, offline.
+
+
+def test_smoothing_keeps_the_ends_and_makes_a_corner_round():
+  corner = np.array([[0.0, 0.0], [0.01, 0.0], [0.01, 0.01]])
+  smoothed = geometry.smooth(corner, 0.001, 0.0005)
+  np.testing.assert_allclose(smoothed[[0, -1]], corner[[0, -1]], atol=1e-12)
+  # The corner is cut, by about a sigma, and nowhere else far from the path.
+  assert 0.0002 < np.linalg.norm(smoothed - [0.01, 0.0], axis=1).min() < 0.002
+  line = geometry.resample(np.array([[0.0, 0.0], [0.05, 0.0]]), 0.0005)
+  np.testing.assert_allclose(geometry.smooth(line, 0.001, 0.0005), line, atol=1e-12)

@@ -108,15 +108,20 @@ def test_timings_are_made_by_name_with_short_parameter_names(name):
     plan.make_timing("fast")
 
 
-def test_blended_writes_each_stroke_in_one_move_and_each_hop_in_one():
+def test_blended_stops_only_at_sharp_corners_and_hops_in_one_move():
   text = layout.layout_text("Hi 李")
-  moves = plan.plan_strokes(text, _SURFACES["concave"], plan.make_timing("blended"))
-  down = [m for m in moves if m.pen_down]
-  assert len(down) == len(text.strokes)
-  assert len(moves) == 2 * len(text.strokes) + 1  # descend, stroke, hop..., lift
+  timing = plan.make_timing("blended")
+  moves = plan.plan_strokes(text, _SURFACES["concave"], timing)
+  up = [m for m in moves if not m.pen_down]
+  assert len(up) == len(text.strokes) + 1  # one hop before each stroke, and the last lift
+  whole = plan.Plan(moves)
+  assert len(whole.pen_down_polylines()) == len(text.strokes)
+  for move in moves:
+    if move.pen_down:  # no sharp corner inside a move: the pen stops on them
+      assert lookahead.turning_angles(move.points).max() <= timing.sharp_corner_rad
   for previous, move in zip(moves, moves[1:]):
     np.testing.assert_allclose(move.start, previous.end, atol=1e-12)
-  for move in down:  # still on the surface, finely sampled
+  for move in (m for m in moves if m.pen_down):  # still on the surface
     np.testing.assert_allclose(_SURFACES["concave"].signed_distance(move.points), 0, atol=1e-9)
 
 
@@ -126,8 +131,9 @@ def test_blended_is_faster_than_minjerk_on_the_same_paths():
   minjerk = plan.Plan(plan.plan_strokes(text, _SURFACES["plane"], plan.make_timing("minjerk")))
   assert blended.duration_s < 0.5 * minjerk.duration_s
   # The same ink, only faster: the strokes' ends stay, and the rounding of
-  # the glyphs' polygon corners stays within its tolerance.
-  tolerance = lookahead.BlendedTiming().corner_tolerance_m
+  # the glyphs' polygon corners stays within its tolerance (and the light
+  # smoothing after it, a few hundredths of a millimetre more).
+  tolerance = lookahead.BlendedTiming().corner_tolerance_m + 3e-5
   for fast, slow in zip(blended.pen_down_polylines(), minjerk.pen_down_polylines()):
     np.testing.assert_allclose(fast[[0, -1]], slow[[0, -1]], atol=1e-12)
     a, b = slow[:-1], slow[1:]
