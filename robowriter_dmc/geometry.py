@@ -106,12 +106,6 @@ def sample_stroke(segments, step):
   return np.concatenate([pieces[0]] + [piece[1:] for piece in pieces[1:]])
 
 
-def segments_bounds(segments):
-  """(min_xy, max_xy) over the control points of segments (bounds the curves)."""
-  points = np.concatenate([np.asarray(s, dtype=float) for s in segments])
-  return points.min(axis=0), points.max(axis=0)
-
-
 def catmull_rom_beziers(points, alpha=0.5):
   """Cubic Bezier segments of a Catmull-Rom spline through a polyline's points.
 
