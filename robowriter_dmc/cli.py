@@ -42,6 +42,11 @@ def _parse(argv):
   run.add_argument("--cameras", default="top_down,overview",
                    help="comma-separated cameras to take pictures with (default: top_down,overview)")
   run.add_argument("--image-size", default="1280x960", help="pictures' WIDTHxHEIGHT in pixels")
+  run.add_argument("--video", action="store_true",
+                   help="also write a video of the run (TASK.mp4, the first camera)")
+  run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
+  run.add_argument("--speed", type=float, default=1.0,
+                   help="video playback speed: 2 plays twice as fast as it happened (default 1)")
   run.add_argument("--quiet", action="store_true", help="no progress bar")
   return parser.parse_args(argv)
 
@@ -51,6 +56,25 @@ def _task_kwargs(args):
               radius=args.radius, timing=args.timing, convex=args.convex or None, font=args.font,
               height=args.height, wrap=args.wrap or None)
   return {k: v for k, v in keys.items() if v is not None}
+
+
+def _run_with_video(env, path, camera, width, height, fps, speed, progress):
+  """Runs the episode, taking a frame (with the ink so far) every 1/fps of playback."""
+  if not (fps > 0 and speed > 0):
+    raise ValueError(f"--fps and --speed must be positive, got {fps} and {speed}")
+  stride = max(1, int(round(speed / (fps * env.control_timestep()))))
+  renderers = []  # made at the first frame: the reset builds the episode's physics
+  with export.VideoWriter(path, fps) as video:
+    def frame(env_):
+      if not renderers:
+        renderers.append(render.Renderer(env_.physics, camera, width, height, fast=True))
+      ink = render.ink_segments(env_.task.ink_polylines(), env_.task.surface)
+      video.append(renderers[0].render(ink))
+    try:
+      return runner.run_episode(env, progress=progress, every_step=frame, stride=stride)
+    finally:
+      for renderer in renderers:
+        renderer.close()
 
 
 def _fonts(action):
@@ -91,10 +115,15 @@ def main(argv=None):
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
-  run = runner.run_episode(env, progress=not args.quiet)
-  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
   stem = os.path.join(args.out, args.task)
   written = []
+  if args.video:
+    run = _run_with_video(env, stem + ".mp4", cameras[0], width, height, args.fps, args.speed,
+                          progress=not args.quiet)
+    written.append(stem + ".mp4")
+  else:
+    run = runner.run_episode(env, progress=not args.quiet)
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
   for number, camera in enumerate(cameras):
     path = f"{stem}.png" if number == 0 else f"{stem}_{camera}.png"
     export.save_image(render.render_task(env, camera, width, height), path)

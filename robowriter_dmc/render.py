@@ -14,6 +14,7 @@ from robowriter_dmc import geometry
 INK_RGBA = np.array([0.08, 0.1, 0.45, 1.0], dtype=np.float32)
 # Drawn wider than a pen line so it shows at the default resolutions.
 _INK_WIDTH_M = 0.0025
+_INK_LINE_PX = 3
 # Ink pieces are about this long: enough for smooth curves on screen.
 _INK_PIECE_M = 0.001
 # Lifted off the surface a little so the paper does not hide it.
@@ -41,15 +42,14 @@ def ink_segments(polylines, surface=None, piece_m=_INK_PIECE_M):
   return np.concatenate(pieces) if pieces else np.zeros((0, 2, 3))
 
 
-def _add_ink(scene, segments, rgba, width_m):
+def _add_ink(scene, segments, rgba, kind, width):
   for start, end in segments:
     if scene.ngeom >= scene.maxgeom:
       return
     scene.ngeom += 1  # the bindings expose geoms up to ngeom only
     geom = scene.geoms[scene.ngeom - 1]
-    mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3),
-                        np.eye(3).ravel(), rgba)
-    mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_CAPSULE, width_m / 2, start, end)
+    mujoco.mjv_initGeom(geom, kind, np.zeros(3), np.zeros(3), np.eye(3).ravel(), rgba)
+    mujoco.mjv_connector(geom, kind, width, start, end)
 
 
 class Renderer:
@@ -60,22 +60,29 @@ class Renderer:
     camera: a camera name ("top_down", "overview") or id.
     width, height: image size in pixels.
     max_ink_pieces: room in the scene for ink capsules.
+    fast: for video: no shadows or reflections, ink as lines. On a CPU
+      renderer that is about 3x faster (shadows cost the most).
   """
 
   def __init__(self, physics, camera="top_down", width=640, height=480,
-               max_ink_pieces=_MAX_INK_PIECES):
+               max_ink_pieces=_MAX_INK_PIECES, fast=False):
     self._segments = np.zeros((0, 2, 3))
+    self._fast = fast
     self._camera = engine.Camera(physics, height=height, width=width, camera_id=camera,
                                  max_geom=physics.model.ngeom + max_ink_pieces + 100,
                                  scene_callback=self._scene_callback)
 
   def _scene_callback(self, physics, scene):
-    _add_ink(scene, self._segments, INK_RGBA, _INK_WIDTH_M)
+    if self._fast:
+      _add_ink(scene, self._segments, INK_RGBA, mujoco.mjtGeom.mjGEOM_LINE, _INK_LINE_PX)
+    else:
+      _add_ink(scene, self._segments, INK_RGBA, mujoco.mjtGeom.mjGEOM_CAPSULE, _INK_WIDTH_M / 2)
 
   def render(self, ink_segments_=None):
     """(height, width, 3) uint8 image; `ink_segments_` from `ink_segments`."""
     self._segments = np.zeros((0, 2, 3)) if ink_segments_ is None else ink_segments_
-    return self._camera.render()
+    flags = {"shadow": False, "reflection": False} if self._fast else None
+    return self._camera.render(render_flag_overrides=flags)
 
   def close(self):
     self._camera._scene.free()  # pylint: disable=protected-access

@@ -68,12 +68,15 @@ class Run:
     return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
-def run_episode(env, progress=False):
+def run_episode(env, progress=False, every_step=None, stride=1):
   """Resets a writing environment and runs it to its end with zero actions.
 
   Args:
     env: an environment from `robowriter_dmc.load`.
     progress: show a progress bar.
+    every_step: optional function called with the environment after the
+      reset and then every `stride` control steps (to take video frames).
+    stride: steps between calls of `every_step`.
 
   Returns:
     A `Run`. The task's record (`env.task.tip_record()`, the ink, the
@@ -89,6 +92,8 @@ def run_episode(env, progress=False):
   total = int(np.ceil(task.plan.duration_s / env.control_timestep()))
   step = _stepper(physics)
   steps, terminated = 0, False
+  if every_step:
+    every_step(env)
   started = time.perf_counter()
   with tqdm.tqdm(total=total, unit="step", disable=not progress, leave=False,
                  mininterval=1.0) as bar:
@@ -100,6 +105,8 @@ def run_episode(env, progress=False):
         task.after_substep(physics, random_state)
       task.after_step(physics, random_state)
       steps += 1
+      if every_step and steps % stride == 0:
+        every_step(env)
       if steps % _CHECK_EVERY == 0:
         _check(physics)
         if progress:

@@ -3,6 +3,7 @@
 import json
 
 import imageio.v3 as iio
+import numpy as np
 import pytest
 
 from robowriter_dmc import cli
@@ -49,3 +50,24 @@ def test_a_failed_write_leaves_nothing_behind(tmp_path):
   assert not list(tmp_path.iterdir())
   export.save_json({"ok": 1}, str(target))
   assert json.loads(target.read_text()) == {"ok": 1}
+
+
+def test_video_has_a_frame_every_step_of_playback(tmp_path):
+  import imageio_ffmpeg  # pylint: disable=g-import-not-at-top
+  code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(tmp_path), "--quiet",
+                   "--image-size", "160x128", "--video", "--fps", "10", "--speed", "2",
+                   "--cameras", "top_down"])
+  assert code == 0
+  frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(tmp_path / "plane_text.mp4"))
+  simulated = json.loads((tmp_path / "plane_text_report.json").read_text())["simulated_time_s"]
+  # One frame at the start, then one per 2 / 10 s of simulated time.
+  assert frames == 1 + int(simulated / 0.2)
+  assert not list(tmp_path.glob(".partial-*"))
+
+
+def test_a_failed_video_leaves_nothing_behind(tmp_path):
+  with pytest.raises(RuntimeError):
+    with export.VideoWriter(str(tmp_path / "clip.mp4"), fps=10) as video:
+      video.append(np.zeros((64, 64, 3), np.uint8))
+      raise RuntimeError("the run failed")
+  assert not list(tmp_path.iterdir())
