@@ -60,8 +60,6 @@ def _task_kwargs(args):
 
 def _run_with_video(env, path, camera, width, height, fps, speed, progress):
   """Runs the episode, taking a frame (with the ink so far) every 1/fps of playback."""
-  if not (fps > 0 and speed > 0):
-    raise ValueError(f"--fps and --speed must be positive, got {fps} and {speed}")
   stride = max(1, int(round(speed / (fps * env.control_timestep()))))
   renderers = []  # made at the first frame: the reset builds the episode's physics
   with export.VideoWriter(path, fps) as video:
@@ -112,6 +110,8 @@ def main(argv=None):
     unknown = [c for c in cameras if c not in known]
     if unknown or not cameras:
       raise ValueError(f"unknown camera(s) {unknown}; the cameras are {', '.join(known)}")
+    if not (args.fps > 0 and args.speed > 0):
+      raise ValueError(f"--fps and --speed must be positive, got {args.fps} and {args.speed}")
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2

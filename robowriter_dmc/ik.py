@@ -205,6 +205,6 @@ def _task(tip, jac_pos, axis, jac_rot, target_pos, target_axis):
   """The stacked task Jacobian and its error: position, and the axis if one is held."""
   if target_axis is None:
     return jac_pos, target_pos - tip
-  free_spin = np.eye(3) - np.outer(axis, axis)
-  return (np.vstack([jac_pos, free_spin @ jac_rot]),
-          np.concatenate([target_pos - tip, free_spin @ np.cross(axis, target_axis)]))
+  normal = _normal_basis(axis)  # the same two rows as `DifferentialIK.joint_velocity`
+  return (np.concatenate((jac_pos, normal @ jac_rot)),
+          np.concatenate((target_pos - tip, normal @ np.cross(axis, target_axis))))

@@ -82,7 +82,7 @@ def curvature(points, window_m):
 
 
 def speed_caps(points, speed_mps, accel_mps2, junction_deviation_m, curvature_window_m,
-               extra_caps=None):
+               extra_caps=None, bend=None):
   """(N,) largest speed (m/s) at each vertex of a path.
 
   Args:
@@ -94,9 +94,10 @@ def speed_caps(points, speed_mps, accel_mps2, junction_deviation_m, curvature_wi
       this distance either side, divided by the window's length: a polygonal
       font's many small corners then read as the curve they stand for.
     extra_caps: (N,) further caps, m/s, or None.
+    bend: the path's `curvature`, if the caller has it already.
   """
   turn = turning_angles(points)
-  bend = curvature(points, curvature_window_m)
+  bend = curvature(points, curvature_window_m) if bend is None else bend
   caps = np.minimum(speed_mps, np.sqrt(accel_mps2 / np.maximum(bend, 1e-12)))
   # Junction deviation at every vertex: theta is the angle between the
   # reversed incoming and the outgoing direction (pi on a straight line).
@@ -263,8 +264,9 @@ class BlendedTiming:
 
   def _law(self, path, speed, accel):
     extra = self.joint_speed_caps(path) if self.joint_speed_caps else None
+    bend = curvature(path, self.curvature_window_m)
     caps = speed_caps(path, speed, accel, self.junction_deviation_m, self.curvature_window_m,
-                      extra)
+                      extra, bend)
     arc = geometry.cumulative_length(path)
-    profile = forward_backward(arc, caps, accel, curvature(path, self.curvature_window_m))
+    profile = forward_backward(arc, caps, accel, bend)
     return time_law(arc, profile, self.smoothing_s)

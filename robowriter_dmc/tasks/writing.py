@@ -175,9 +175,8 @@ class WritingTask(composer.Task):
     else:
       q = data.qpos[kin.qpos_index]
       tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
-      axis = _PEN_DOWN_AXIS if self._pen_mode == "vertical" else self._pen_axis(sample.tip_pos)
       joint_vel = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
-                                          tip_axis, jac_rot, axis)
+                                          tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
       # Aim at q + dq dt, led by kv/kp dq to feed the velocity forward.
       ctrl = q + self._step_and_lead_s * joint_vel
     if action.any():
