@@ -2,6 +2,7 @@
 
     robowriter tasks
     robowriter run sphere_text --text "Hello" --out out/
+    robowriter run plane_text --policy my_controller.py:make_policy
     robowriter fonts fetch
     robowriter fonts list
 """
@@ -12,6 +13,7 @@ import sys
 
 from robowriter_dmc import export
 from robowriter_dmc import glyphs
+from robowriter_dmc import policies
 from robowriter_dmc import render
 from robowriter_dmc import report
 from robowriter_dmc import runner
@@ -38,6 +40,10 @@ def _parse(argv):
   run.add_argument("--font", help="Latin font: hershey:NAME or grid (default: hershey:futural)")
   run.add_argument("--height", type=float, help="cap height, m (default: as large as fits)")
   run.add_argument("--wrap", action="store_true", help="break long lines at spaces")
+  run.add_argument("--policy", metavar="MODULE:FUNCTION",
+                   help="drive the arm with a policy (the external mode): FUNCTION(env) returns "
+                        "timestep -> joint velocities; MODULE is importable or a .py file "
+                        "(e.g. robowriter_dmc.policies:builtin)")
   run.add_argument("--out", default="out", help="folder for the results (default: out)")
   run.add_argument("--cameras", default="top_down,overview",
                    help="comma-separated cameras to take pictures with (default: top_down,overview)")
@@ -54,11 +60,12 @@ def _parse(argv):
 def _task_kwargs(args):
   keys = dict(text=args.text, name=args.name, pinyin=args.pinyin, student_id=args.student_id,
               radius=args.radius, timing=args.timing, convex=args.convex or None, font=args.font,
-              height=args.height, wrap=args.wrap or None)
+              height=args.height, wrap=args.wrap or None,
+              controller="external" if args.policy else None)
   return {k: v for k, v in keys.items() if v is not None}
 
 
-def _run_with_video(env, path, camera, width, height, fps, speed, progress):
+def _run_with_video(env, policy, path, camera, width, height, fps, speed, progress):
   """Runs the episode, taking a frame (with the ink so far) every 1/fps of playback."""
   stride = max(1, int(round(speed / (fps * env.control_timestep()))))
   renderers = []  # made at the first frame: the reset builds the episode's physics
@@ -69,7 +76,7 @@ def _run_with_video(env, path, camera, width, height, fps, speed, progress):
       ink = render.ink_segments(env_.task.ink_polylines(), env_.task.surface)
       video.append(renderers[0].render(ink))
     try:
-      return runner.run_episode(env, progress=progress, every_step=frame, stride=stride)
+      return runner.run_episode(env, policy, progress=progress, every_step=frame, stride=stride)
     finally:
       for renderer in renderers:
         renderer.close()
@@ -104,38 +111,43 @@ def main(argv=None):
           file=sys.stderr)
     return 2
   try:
+    if not (args.fps > 0 and args.speed > 0):
+      raise ValueError(f"--fps and --speed must be positive, got {args.fps} and {args.speed}")
+    make_policy = policies.load_policy(args.policy) if args.policy else None
     env = suite.load(args.task, task_kwargs=_task_kwargs(args))
     model = env.physics.model
     known = [model.id2name(i, "camera") for i in range(model.ncam)]
     unknown = [c for c in cameras if c not in known]
     if unknown or not cameras:
       raise ValueError(f"unknown camera(s) {unknown}; the cameras are {', '.join(known)}")
-    if not (args.fps > 0 and args.speed > 0):
-      raise ValueError(f"--fps and --speed must be positive, got {args.fps} and {args.speed}")
+    policy = make_policy(env) if make_policy else None
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
   stem = os.path.join(args.out, args.task)
   written = []
   if args.video:
-    run = _run_with_video(env, stem + ".mp4", cameras[0], width, height, args.fps, args.speed,
-                          progress=not args.quiet)
+    run = _run_with_video(env, policy, stem + ".mp4", cameras[0], width, height, args.fps,
+                          args.speed, progress=not args.quiet)
     written.append(stem + ".mp4")
   else:
-    run = runner.run_episode(env, progress=not args.quiet)
+    run = runner.run_episode(env, policy, progress=not args.quiet)
   figures = report.evaluate(env.task, wall_time_s=run.wall_s)
   for number, camera in enumerate(cameras):
     path = f"{stem}.png" if number == 0 else f"{stem}_{camera}.png"
     export.save_image(render.render_task(env, camera, width, height), path)
     written.append(path)
   export.plot_paper(env.task, stem + "_paper.png")
-  export.save_json(dict(task=args.task, task_kwargs=_task_kwargs(args), **figures),
-                   stem + "_report.json")
+  export.save_json(dict(task=args.task, task_kwargs=_task_kwargs(args), policy=args.policy,
+                        **figures), stem + "_report.json")
   written += [stem + "_paper.png", stem + "_report.json"]
   print(f"{args.task}: wrote {', '.join(written)}")
   print(f"  simulated {figures['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
         f"{figures['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "
         f"{figures['pen_down_line_error_rms_mm']:.3f} mm RMS from the planned line")
+  if run.fault:
+    print(f"robowriter: the episode ended early: {run.fault}", file=sys.stderr)
+    return 1
   if not run.terminated:
     print("robowriter: the episode hit its time limit before the arm was back and still",
           file=sys.stderr)

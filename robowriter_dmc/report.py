@@ -43,6 +43,11 @@ def _joint_accel_max(record, mask):
   return float(np.abs(accel[mask[1:]]).max(initial=0.0))
 
 
+def _rms_mm(errors_m):
+  """RMS in millimetres; 0 for no samples (an episode that ended before writing)."""
+  return 1e3 * float(np.sqrt(np.mean(errors_m**2))) if len(errors_m) else 0.0
+
+
 def evaluate(task, wall_time_s=None):
   """The figures of one finished (or running) episode, as a JSON-ready dict.
 
@@ -54,18 +59,20 @@ def evaluate(task, wall_time_s=None):
   pen_down = record["pen_down"] > 0.5
   tip = record["tip"][pen_down]
   surface_error = np.abs(record["surface_distance"][pen_down])
-  line_error = distance_to_polylines(tip, task.plan_polylines())
+  line_error = distance_to_polylines(tip, task.plan_polylines()) if len(tip) else np.zeros(0)
   ink = task.ink_polylines()
   ink_points = np.concatenate(ink) if ink else np.zeros((0, 3))
   sim_time = float(record["time"][-1]) if len(record["time"]) else 0.0
   figures = {
       "text": task.text,
+      "controller": task.controller,
+      "fault": None if task.fault is None else str(task.fault),
       "simulated_time_s": sim_time,
       "plan_duration_s": task.plan.duration_s,
       "steps": int(len(record["time"])),
-      "pen_down_surface_error_rms_mm": 1e3 * float(np.sqrt(np.mean(surface_error**2))),
+      "pen_down_surface_error_rms_mm": _rms_mm(surface_error),
       "pen_down_surface_error_max_mm": 1e3 * float(surface_error.max(initial=0.0)),
-      "pen_down_line_error_rms_mm": 1e3 * float(np.sqrt(np.mean(line_error**2))),
+      "pen_down_line_error_rms_mm": _rms_mm(line_error),
       "pen_down_line_error_max_mm": 1e3 * float(line_error.max(initial=0.0)),
       "joint_speed_max_radps": float(np.abs(record["joint_vel"]).max(initial=0.0)),
       "pen_down_joint_speed_max_radps": float(np.abs(record["joint_vel"][pen_down]).max(initial=0.0)),
@@ -75,7 +82,8 @@ def evaluate(task, wall_time_s=None):
       "ink_length_m": float(sum(geometry.polyline_length(p) for p in ink)),
       "planned_length_m": float(sum(geometry.polyline_length(p) for p in task.plan_polylines())),
       "ink_inside_area": bool(task.area.contains(ink_points[:, :2]).all()),
-      "ink_min_base_distance_m": float(np.linalg.norm(ink_points[:, :2], axis=1).min(initial=np.inf)),
+      "ink_min_base_distance_m": (float(np.linalg.norm(ink_points[:, :2], axis=1).min())
+                                  if len(ink_points) else None),
       "end_pose_error_rad": float(np.abs(record["joint_pos"][-1] - ur5e.START_POSE).max())
                             if len(record["time"]) else None,
   }

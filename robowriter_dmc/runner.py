@@ -1,23 +1,26 @@
-"""Running a writing episode fast: the built-in controller, no observations.
+"""Running a writing episode to its end: the built-in controller fast, or any policy.
 
-`env.step` builds every observation and the reward each step, which costs
-more than the physics and the controller together. Exporting, grading and
-benchmarks need only what the task records of the pen tip, so `run_episode`
-calls what `composer.Environment.step` calls of the task and the physics, in
-the same order, and skips the rest. The trajectory is the same, step for step
-(tests/test_runner.py checks it).
+With the built-in controller and zero actions nobody reads the observations,
+and building them each step costs about as much as the physics and the
+controller together. Exporting, grading and benchmarks need only what the
+task records of the pen tip, so `run_episode` then calls what
+`composer.Environment.step` calls of the task and the physics, in the same
+order, and skips the rest. The trajectory is the same, step for step
+(tests/test_runner.py checks it). With a policy it steps the environment
+itself, since the policy reads the observations.
 """
 
 import dataclasses
 import time
 
-from dm_control.rl import control
+from typing import Optional
+
 import mujoco
 import numpy as np
 import tqdm
 
-# How often (steps) to look for a physics warning, as Physics.step does each step.
-_CHECK_EVERY = 500
+# How often (steps) to update the progress bar.
+_PROGRESS_EVERY = 500
 
 
 def _stepper(physics):
@@ -38,15 +41,6 @@ def _stepper(physics):
   return step
 
 
-def _check(physics):
-  """Raises dm_control's PhysicsError if MuJoCo warned of bad values."""
-  warnings = physics.data.ptr.warning
-  for kind in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
-               mujoco.mjtWarning.mjWARN_BADQPOS):
-    if warnings[kind].number:
-      raise control.PhysicsError(f"MuJoCo warned: {kind.name} at t = {physics.time():.3f} s")
-
-
 @dataclasses.dataclass(frozen=True)
 class Run:
   """What one fast run did.
@@ -55,24 +49,28 @@ class Run:
     steps: control steps taken.
     simulated_s: simulated time at the end, seconds.
     wall_s: wall-clock time of the stepping loop, seconds.
-    terminated: True if the task ended it (back at the start pose), False
-      if the time limit did.
+    terminated: True if the task ended it (back at the start pose, or a
+      fault), False if the time limit did.
+    fault: why the task ended it early (`str(env.task.fault)`), or None.
   """
   steps: int
   simulated_s: float
   wall_s: float
   terminated: bool
+  fault: Optional[str] = None
 
   @property
   def real_time_factor(self):
     return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
-def run_episode(env, progress=False, every_step=None, stride=1):
-  """Resets a writing environment and runs it to its end with zero actions.
+def run_episode(env, policy=None, progress=False, every_step=None, stride=1):
+  """Resets a writing environment and runs it to its end.
 
   Args:
     env: an environment from `robowriter_dmc.load`.
+    policy: a function `timestep -> action` (for the external mode, e.g.
+      `policies.builtin(env)`), or None for zero actions, fast.
     progress: show a progress bar.
     every_step: optional function called with the environment after the
       reset and then every `stride` control steps (to take video frames).
@@ -82,6 +80,35 @@ def run_episode(env, progress=False, every_step=None, stride=1):
     A `Run`. The task's record (`env.task.tip_record()`, the ink, the
     report) then holds the episode.
   """
+  total = int(np.ceil(env.task.plan.duration_s / env.control_timestep()))
+  with tqdm.tqdm(total=total, unit="step", disable=not progress, leave=False,
+                 mininterval=1.0) as bar:
+    loop = _fast_loop if policy is None else _policy_loop
+    steps, terminated, wall = loop(env, policy, bar, every_step, stride)
+  fault = env.task.fault
+  return Run(steps=steps, simulated_s=float(env.physics.time()), wall_s=wall,
+             terminated=terminated, fault=None if fault is None else str(fault))
+
+
+def _policy_loop(env, policy, bar, every_step, stride):
+  timestep = env.reset()
+  if every_step:
+    every_step(env)
+  steps = 0
+  started = time.perf_counter()
+  while not timestep.last():
+    timestep = env.step(policy(timestep))
+    steps += 1
+    if every_step and steps % stride == 0:
+      every_step(env)
+    if steps % _PROGRESS_EVERY == 0:
+      bar.update(_PROGRESS_EVERY)
+  wall = time.perf_counter() - started
+  return steps, bool(env.task.should_terminate_episode(env.physics)), wall
+
+
+def _fast_loop(env, policy, bar, every_step, stride):
+  del policy  # zero actions
   env.reset()
   task, physics = env.task, env.physics
   random_state = env.random_state
@@ -89,33 +116,26 @@ def run_episode(env, progress=False, every_step=None, stride=1):
   time_limit = getattr(env, "_time_limit", float("inf"))
   action = np.zeros(env.action_spec().shape)
   substeps = int(round(env.control_timestep() / physics.timestep()))
-  total = int(np.ceil(task.plan.duration_s / env.control_timestep()))
   step = _stepper(physics)
   steps, terminated = 0, False
   if every_step:
     every_step(env)
   started = time.perf_counter()
-  with tqdm.tqdm(total=total, unit="step", disable=not progress, leave=False,
-                 mininterval=1.0) as bar:
-    while True:
-      task.before_step(physics, action, random_state)
-      for _ in range(substeps):
-        task.before_substep(physics, action, random_state)
-        step()
-        task.after_substep(physics, random_state)
-      task.after_step(physics, random_state)
-      steps += 1
-      if every_step and steps % stride == 0:
-        every_step(env)
-      if steps % _CHECK_EVERY == 0:
-        _check(physics)
-        if progress:
-          bar.update(_CHECK_EVERY)
-      if task.should_terminate_episode(physics):
-        terminated = True
-        break
-      if physics.time() >= time_limit:
-        break
-  wall = time.perf_counter() - started
-  _check(physics)
-  return Run(steps=steps, simulated_s=float(physics.time()), wall_s=wall, terminated=terminated)
+  while True:
+    task.before_step(physics, action, random_state)
+    for _ in range(substeps):
+      task.before_substep(physics, action, random_state)
+      step()
+      task.after_substep(physics, random_state)
+    task.after_step(physics, random_state)
+    steps += 1
+    if every_step and steps % stride == 0:
+      every_step(env)
+    if steps % _PROGRESS_EVERY == 0:
+      bar.update(_PROGRESS_EVERY)
+    if task.should_terminate_episode(physics):
+      terminated = True
+      break
+    if physics.time() >= time_limit:
+      break
+  return steps, terminated, time.perf_counter() - started

@@ -5,14 +5,16 @@
 or, after `import robowriter_dmc`, `dm_control.suite.load("robowriter", "sphere_text", ...)`.
 """
 
+import collections.abc  # noqa: F401  dm_control.utils.containers uses it without importing it
 import sys
 
-from dm_control import composer
 from dm_control.utils import containers
-import numpy as np
 
 from robowriter_dmc import layout as layout_lib
+from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import surfaces
+from robowriter_dmc.tasks import environment
+from robowriter_dmc.tasks import options
 from robowriter_dmc.tasks import writing
 
 DOMAIN = "robowriter"
@@ -22,35 +24,76 @@ DEFAULT_PINYIN = "Li Ang"
 DEFAULT_STUDENT_ID = "2025531120"
 DEFAULT_TEXT = "Hello World, UR5e!"
 _WRITE_HEIGHT_M = 0.10
-_DEFAULT_TIME_LIMIT_S = 300.0
+# The sphere: at least the arm's reach, so the area fits on it; at most a near-plane.
+_RADIUS_RANGE_M = (0.85, 100.0)
+_DAMPING_RANGE = (0.0, 1.0)
+_HEIGHT_RANGE_M = (0.0, 0.5)
+# dm_control.suite's tag for tasks that do not colour the scene by reward.
+_NO_REWARD_VIZ = "no_reward_visualization"
+# composer.Environment's keywords, and the suite's flat_observation.
+_ENVIRONMENT_KWARGS = ("flat_observation", "n_sub_steps", "raise_exception_on_physics_error",
+                       "strip_singleton_obs_buffer_dim", "max_reset_attempts",
+                       "recompile_mjcf_every_episode", "fixed_initial_state",
+                       "delayed_observation_padding", "legacy_step")
 
 SUITE = containers.TaggedTasks()
 
 
 def _environment(task, random, time_limit, environment_kwargs):
-  if not time_limit > task.minimum_time_limit_s():
-    raise ValueError(f"time_limit={time_limit} s is too short: this plan takes "
-                     f"{task.minimum_time_limit_s():.1f} s; pass a larger time_limit")
-  return composer.Environment(task, time_limit=time_limit, random_state=random,
-                              strip_singleton_obs_buffer_dim=True, **(environment_kwargs or {}))
+  """The task's environment, after its time limit and environment keywords are checked."""
+  needed = task.minimum_time_limit_s()
+  if time_limit is None:
+    time_limit = needed
+  else:
+    time_limit = options.real("time_limit", time_limit, 0.0, None, low_inclusive=False, unit="s")
+    if time_limit < needed:
+      raise ValueError(f"time_limit={time_limit} s is too short: this plan takes "
+                       f"{task.plan.duration_s:.1f} s and {needed:.1f} s with time to settle; "
+                       "pass a larger time_limit, or None for that")
+  kwargs = dict(strip_singleton_obs_buffer_dim=True,
+                # Physics errors end the episode (task.fault says why) instead of raising.
+                raise_exception_on_physics_error=False,
+                # The model does not change between episodes: compile it once.
+                recompile_mjcf_every_episode=False)
+  kwargs.update(environment_kwargs)
+  return environment.WritingEnvironment(task, time_limit=time_limit, random_state=random,
+                                        **kwargs)
+
+
+def _checked_environment_kwargs(environment_kwargs):
+  if environment_kwargs is None:
+    return {}
+  if not isinstance(environment_kwargs, dict):
+    raise ValueError(f"environment_kwargs takes a dict or None, got {environment_kwargs!r}")
+  unknown = sorted(set(environment_kwargs) - set(_ENVIRONMENT_KWARGS))
+  if unknown:
+    raise ValueError(f"unknown environment_kwargs {unknown}; the environment takes "
+                     f"{list(_ENVIRONMENT_KWARGS)} (time_limit and random are task_kwargs)")
+  return dict(environment_kwargs)
 
 
 def _sphere(radius, convex):
+  radius = options.real("radius", radius, *_RADIUS_RANGE_M, unit="m")
   area = layout_lib.WritingArea()
-  return surfaces.Sphere.through((*area.centre, _WRITE_HEIGHT_M), radius_m=radius, convex=convex)
+  return surfaces.Sphere.through((*area.centre, _WRITE_HEIGHT_M), radius_m=radius,
+                                 convex=options.flag("convex", convex))
 
 
 def _name_text(name, pinyin, student_id):
-  lines = [str(line) for line in (name, pinyin, student_id)]
+  lines = [options.string(key, value) for key, value in
+           (("name", name), ("pinyin", pinyin), ("student_id", student_id))]
   if not any(line.strip() for line in lines):
     raise ValueError("name, pinyin and student_id are all empty: nothing to write")
   return "\n".join(lines)
 
 
 # Every task takes these keywords as well as its own (all optional):
-#   random: seed or numpy RandomState; time_limit: seconds of simulated time;
-#   environment_kwargs: for composer.Environment; and the settings below.
+#   random: seed or numpy RandomState; time_limit: seconds of simulated time
+#   (default: what the plan needs, and time to settle); environment_kwargs:
+#   for the environment; and the settings below.
 _SETTINGS = {
+    "controller": "'builtin' (the default: the built-in controller writes, the action offsets "
+                  "it) or 'external' (the action is the joint velocities)",
     "timing": "the timing policy: 'blended' (look-ahead, the default) or 'minjerk'",
     "pen": "'vertical' (the default) or 'normal' (along the surface normal)",
     "font": "the Latin font: 'hershey:futural' (the default), 'hershey:NAME' or 'grid'",
@@ -58,55 +101,73 @@ _SETTINGS = {
     "wrap": "break lines at spaces to fit the area (default False)",
     "damping": "the IK's damped-least-squares lambda (default 0.1)",
 }
-# ...and the timing policy's parameters by short name.
-_TIMING_PARAMS = ("pen_speed", "pen_accel", "travel_speed", "travel_accel", "junction_deviation",
-                  "corner_tolerance", "sharp_corner", "path_smoothing", "curvature_window",
-                  "travel_corner",
-                  "smoothing", "min_move")
+
+
+def _checked_settings(settings):
+  """The settings in the task's terms, each checked; a ValueError for anything wrong."""
+  unknown = sorted(set(settings) - set(_SETTINGS) - set(options.TIMING_PARAMS))
+  if unknown:
+    raise ValueError(f"unknown task_kwargs {unknown}; the tasks take {sorted(_SETTINGS)}, "
+                     f"the timing parameters {list(options.TIMING_PARAMS)}, and random, "
+                     "time_limit, environment_kwargs")
+  checked = {}
+  if "controller" in settings:
+    checked["controller"] = options.choice("controller", settings["controller"],
+                                           writing.CONTROLLERS)
+  if "timing" in settings:
+    checked["timing"] = options.choice("timing", settings["timing"], tuple(plan_lib.TIMINGS))
+  if "pen" in settings:
+    checked["pen"] = options.choice("pen", settings["pen"], writing.PEN_MODES)
+  if settings.get("font") is not None:
+    checked["font"] = options.string("font", settings["font"],
+                                     "a font name ('hershey:NAME' or 'grid')")
+  if settings.get("height") is not None:
+    checked["height_m"] = options.real("height", settings["height"], *_HEIGHT_RANGE_M,
+                                       low_inclusive=False, unit="m")
+  if "wrap" in settings:
+    checked["wrap"] = options.flag("wrap", settings["wrap"])
+  if "damping" in settings:
+    checked["damping"] = options.real("damping", settings["damping"], *_DAMPING_RANGE)
+  checked["timing_params"] = {k: options.timing_param(k, v) for k, v in settings.items()
+                              if k in options.TIMING_PARAMS}
+  return checked
 
 
 def _build(text, surface, random, time_limit, environment_kwargs, settings):
-  unknown = sorted(set(settings) - set(_SETTINGS) - set(_TIMING_PARAMS))
-  if unknown:
-    raise ValueError(f"unknown task_kwargs {unknown}; the tasks take {sorted(_SETTINGS)}, "
-                     f"the timing parameters {list(_TIMING_PARAMS)}, and random, time_limit, "
-                     "environment_kwargs")
-  timing_params = {k: settings.pop(k) for k in _TIMING_PARAMS if k in settings}
-  if "height" in settings:
-    settings["height_m"] = settings.pop("height")
-  task = writing.WritingTask(text, surface, timing_params=timing_params, **settings)
+  random = options.seed(random)
+  environment_kwargs = _checked_environment_kwargs(environment_kwargs)
+  task = writing.WritingTask(options.string("text", text), surface, **_checked_settings(settings))
   return _environment(task, random, time_limit, environment_kwargs)
 
 
-@SUITE.add("plane", "name")
+@SUITE.add("plane", "name", _NO_REWARD_VIZ)
 def plane_name(name=DEFAULT_NAME, pinyin=DEFAULT_PINYIN, student_id=DEFAULT_STUDENT_ID,
-               random=None, time_limit=_DEFAULT_TIME_LIMIT_S, environment_kwargs=None,
-               **settings):
+               random=None, time_limit=None, environment_kwargs=None, **settings):
   """The fixed content (Chinese name, pinyin, student ID) on the table."""
   return _build(_name_text(name, pinyin, student_id), surfaces.Plane(_WRITE_HEIGHT_M), random,
                 time_limit, environment_kwargs, settings)
 
 
-@SUITE.add("plane", "text")
-def plane_text(text=DEFAULT_TEXT, random=None, time_limit=_DEFAULT_TIME_LIMIT_S,
-               environment_kwargs=None, **settings):
+@SUITE.add("plane", "text", _NO_REWARD_VIZ)
+def plane_text(text=DEFAULT_TEXT, random=None, time_limit=None, environment_kwargs=None,
+               **settings):
   """Any text on the table."""
   return _build(text, surfaces.Plane(_WRITE_HEIGHT_M), random, time_limit, environment_kwargs,
                 settings)
 
 
-@SUITE.add("sphere", "name")
+@SUITE.add("sphere", "name", _NO_REWARD_VIZ)
 def sphere_name(name=DEFAULT_NAME, pinyin=DEFAULT_PINYIN, student_id=DEFAULT_STUDENT_ID,
-                radius=1.3, convex=False, random=None, time_limit=_DEFAULT_TIME_LIMIT_S,
+                radius=1.3, convex=False, random=None, time_limit=None,
                 environment_kwargs=None, **settings):
   """The fixed content on a sphere (the inside of a bowl, or a ball with `convex=True`)."""
   return _build(_name_text(name, pinyin, student_id), _sphere(radius, convex), random,
                 time_limit, environment_kwargs, settings)
 
 
-@SUITE.add("sphere", "text")
-def sphere_text(text=DEFAULT_TEXT, radius=1.3, convex=False, random=None,
-                time_limit=_DEFAULT_TIME_LIMIT_S, environment_kwargs=None, **settings):
+@SUITE.add("sphere", "text", _NO_REWARD_VIZ)
+def sphere_text(text=DEFAULT_TEXT, radius=1.3, convex=False, random=None, time_limit=None,
+                environment_kwargs=None, **settings):
   """Any text on a sphere."""
   return _build(text, _sphere(radius, convex), random, time_limit, environment_kwargs, settings)
 
@@ -127,6 +188,8 @@ def load(task_name, task_kwargs=None, environment_kwargs=None):
   """
   if task_name not in SUITE:
     raise ValueError(f"unknown task {task_name!r}; the tasks are {', '.join(ALL_TASKS)}")
+  if task_kwargs is not None and not isinstance(task_kwargs, dict):
+    raise ValueError(f"task_kwargs takes a dict or None, got {task_kwargs!r}")
   kwargs = dict(task_kwargs or {})
   if environment_kwargs is not None:
     kwargs["environment_kwargs"] = environment_kwargs
@@ -147,4 +210,5 @@ def register_with_dm_control():
   dm_suite.ALL_TASKS = dm_suite._get_tasks(tag=None)  # pylint: disable=protected-access
   dm_suite.TASKS_BY_DOMAIN = dm_suite._get_tasks_by_domain(dm_suite.ALL_TASKS)  # pylint: disable=protected-access
   dm_suite.EXTRA = tuple(sorted(set(dm_suite.ALL_TASKS) - set(dm_suite.BENCHMARKING)))
+  dm_suite.NO_REWARD_VIZ = dm_suite._get_tasks(tag=_NO_REWARD_VIZ)  # pylint: disable=protected-access
   dm_suite.REWARD_VIZ = tuple(sorted(set(dm_suite.ALL_TASKS) - set(dm_suite.NO_REWARD_VIZ)))

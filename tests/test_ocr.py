@@ -31,7 +31,7 @@ def _written(task_name, text):
   env = robowriter_dmc.load(task_name, task_kwargs={"text": text})
   timestep = env.reset()
   while not timestep.last():
-    timestep = env.step(env.action_spec().generate_value())
+    timestep = env.step(np.zeros(env.action_spec().shape))
   return env, timestep
 
 

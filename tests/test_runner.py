@@ -11,7 +11,7 @@ def test_the_fast_runner_gives_the_same_trajectory_as_env_step():
   stepped = robowriter_dmc.load("sphere_text", task_kwargs=kwargs)
   timestep = stepped.reset()
   while not timestep.last():
-    timestep = stepped.step(stepped.action_spec().generate_value())
+    timestep = stepped.step(np.zeros(stepped.action_spec().shape))
   fast = robowriter_dmc.load("sphere_text", task_kwargs=kwargs)
   run = runner.run_episode(fast)
   a, b = stepped.task.tip_record(), fast.task.tip_record()

@@ -48,11 +48,22 @@ class SphereCap(composer.Entity):
   def _build(self, surface, bounds, thickness_m=0.004, name="sphere_cap"):
     self._mjcf_root = mjcf.from_path(assets.xml_path("sphere_cap.xml"))
     self._mjcf_root.model = name
+    self._material_bounds, self._thickness_m = tuple(bounds), thickness_m
     vertices, faces = cap_mesh(surface, bounds, thickness_m)
     mesh = self._mjcf_root.asset.add("mesh", name="cap", vertex=vertices.ravel(),
                                      face=faces.ravel())
     self._mjcf_root.find("body", "sphere_cap").add(
         "geom", name="cap", type="mesh", mesh=mesh, material="surface")
+
+  @property
+  def material_bounds(self):
+    """(x_min, y_min, x_max, y_max) of the cap, metres."""
+    return self._material_bounds
+
+  @property
+  def thickness_m(self):
+    """The shell's thickness under the written face, metres."""
+    return self._thickness_m
 
   @property
   def mjcf_model(self):

@@ -30,6 +30,19 @@ class Table(composer.Entity):
     top = self._mjcf_root.find("geom", "top")
     top.pos = (*centre, top.pos[2])
     top.size = (half[0] + _DESK_BORDER_M, half[1] + _DESK_BORDER_M, top.size[2])
+    b = _DESK_BORDER_M
+    self._material_bounds = (x_min - b, y_min - b, x_max + b, y_max + b)
+    self._thickness_m = 2 * (top.size[2] + paper.size[2])
+
+  @property
+  def material_bounds(self):
+    """(x_min, y_min, x_max, y_max) of the desk top, metres."""
+    return self._material_bounds
+
+  @property
+  def thickness_m(self):
+    """The desk top's thickness, paper included, metres."""
+    return self._thickness_m
 
   @property
   def mjcf_model(self):

@@ -3,21 +3,27 @@
 One task class serves the plane and the sphere: they differ only in the
 `Surface` and in the prop that shows it (a desk, or a spherical cap).
 
-Each control step, `before_step` samples the plan at the end of the step and
-runs one differential-IK step toward it; the result goes to the position
-servos with the target velocity fed forward. `after_step` records where the
-simulated tip really was; the ink comes from that record.
+The plan is sampled at every control step's start. In the built-in mode
+(`controller="builtin"`), `before_step` runs the built-in controller toward
+that sample (`controller.BuiltinController`) and adds the action, a small
+offset, to its servo targets. In the external mode the action is the joint
+velocity, and the observations say where the pen should be. `after_step`
+records where the simulated tip really was (the ink comes from that record)
+and looks for faults (`faults.FaultWatch`).
+
+Reward, every step: 1 while the tip is within 1 mm of the plan's target,
+then a Gaussian tail, 0.1 at 6 mm (`dm_control.utils.rewards.tolerance`'s
+shape, bounds 1 mm, margin 5 mm).
 """
 
 import dataclasses
+import math
 
 from dm_control import composer
 from dm_control import mjcf
 from dm_control.composer.observation import observable
-from dm_control.utils import rewards
-import mujoco
-import numpy as np
 from dm_env import specs
+import numpy as np
 
 from robowriter_dmc import ik as ik_lib
 from robowriter_dmc import layout as layout_lib
@@ -29,28 +35,36 @@ from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
 from robowriter_dmc.entities import ur5e
+from robowriter_dmc.tasks import controller as controller_lib
+from robowriter_dmc.tasks import faults as faults_lib
 from robowriter_dmc.tasks import ink as ink_lib
 from robowriter_dmc.tasks import pen_kinematics
 
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
 PEN_MODES = ("vertical", "normal")
+CONTROLLERS = ("builtin", "external")
 _PEN_DOWN_AXIS = np.array([0.0, 0.0, -1.0])
 # The UR5e's joints reach pi rad/s; planned motion keeps a quarter in reserve.
 JOINT_SPEED_LIMIT_RADPS = 0.75 * np.pi
-# Joint-space approach and return: the fastest joint's speed and acceleration
-# (within the limit above), the smoothing of the profile, and its resolution.
-_JOINT_SPEED_RADPS = 2.0
-_JOINT_ACCEL_RADPS2 = 6.0
+# The UR5e's joint speed limit: the external mode's action bound.
+MAX_JOINT_SPEED_RADPS = np.pi
+# Joint-space approach and return: the fastest joint's speed and acceleration,
+# the smoothing of the profile, and its resolution. The motion is fed forward
+# exactly, so it may come closer to the limit than the writing does.
+_JOINT_SPEED_RADPS = 0.9 * np.pi
+_JOINT_ACCEL_RADPS2 = 15.0
 _JOINT_SMOOTHING_S = 0.05
 _JOINT_MOVE_SAMPLES = 200
 # "Back at the start pose and still": the episode ends within these.
 _AT_REST_RAD = 2e-3
 _AT_REST_RADPS = 5e-3
-# Action: a bounded offset added to the built-in controller's joint targets.
-_ACTION_LIMIT_RAD = 0.05
-# Reward: 1 while the tip is within 1 mm of its target, fading out over 5 mm.
+# Built-in mode's action: a bounded offset added to the controller's joint targets.
+ACTION_OFFSET_LIMIT_RAD = 0.05
+# Reward: 1 while the tip is within 1 mm of its target, fading out over 5 mm
+# (a Gaussian that is 0.1 at the margin, as `rewards.tolerance` has it).
 _REWARD_BOUND_M = 1e-3
 _REWARD_MARGIN_M = 5e-3
+_REWARD_SCALE = math.sqrt(-2.0 * math.log(0.1))
 # The paper or the cap reaches this far beyond the writing area.
 _SHEET_BORDER_M = 0.02
 # After the plan ends, time allowed to come to rest within the time limit.
@@ -74,6 +88,10 @@ class WritingTask(composer.Task):
     font: the Latin font, see `glyphs.font_names()`; the default if None.
     height_m: fixed cap height, metres; None fits the text to the area.
     wrap: break lines at spaces to fit the area's width.
+    controller: "builtin": the built-in controller moves the arm and the
+      action is a small offset (rad, within +-0.05) on its joint targets;
+      "external": the action is the six joint velocities (rad/s, within
+      +-pi) and the observations say where the pen should be.
 
   Raises:
     ValueError: for text that cannot be written (empty, unknown characters,
@@ -81,10 +99,14 @@ class WritingTask(composer.Task):
   """
 
   def __init__(self, text, surface, area=None, timing="blended", timing_params=None,
-               pen="vertical", lift_m=0.05, damping=0.1, font=None, height_m=None, wrap=False):
+               pen="vertical", lift_m=0.05, damping=0.1, font=None, height_m=None, wrap=False,
+               controller="builtin"):
     if pen not in PEN_MODES:
       raise ValueError(f"pen must be one of {PEN_MODES}, got {pen!r}")
+    if controller not in CONTROLLERS:
+      raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
     self._pen_mode = pen
+    self._external = controller == "external"
     policy = plan_lib.make_timing(timing, **(timing_params or {}))
     self._area = area or layout_lib.WritingArea()
     self._surface = surface
@@ -107,6 +129,10 @@ class WritingTask(composer.Task):
       self._prop = sphere_cap.SphereCap(surface, self._sheet_bounds)
     self._arena.attach(self._prop)
     self.set_timesteps(control_timestep=CONTROL_TIMESTEP_S, physics_timestep=CONTROL_TIMESTEP_S)
+    limit = ACTION_OFFSET_LIMIT_RAD if not self._external else MAX_JOINT_SPEED_RADPS
+    self._action_spec = specs.BoundedArray(
+        (6,), np.float64, minimum=np.full(6, -limit), maximum=np.full(6, limit),
+        name="\t".join(j.name for j in self._arm.joints))
 
     # The plan needs the arm's kinematics, so it is built on a physics of our own.
     # Building it here reports unreachable text before any episode runs.
@@ -118,9 +144,11 @@ class WritingTask(composer.Task):
     self._plan = self._build_plan()
     self._bound_physics = None
     self._recorder = ink_lib.TipRecorder()
-    self._target_pos = np.zeros(3)
+    self._sample = None
+    self._target_pos, self._target_vel, self._target_axis = np.zeros(3), np.zeros(3), np.zeros(3)
     self._pen_down = False
     self._done = False
+    self._fault = None
     self._task_observables = self._make_observables()
 
   # -- Composer interface ---------------------------------------------------
@@ -134,73 +162,72 @@ class WritingTask(composer.Task):
     return self._task_observables
 
   def action_spec(self, physics):
-    """Offsets (rad) added to the built-in controller's six joint targets.
+    """Six numbers, one per joint (the spec's name lists them, tab-separated).
 
-    Zeros follow the plan, so `action_spec().generate_value()` writes the
-    text. Offsets are clipped to +-0.05 rad: enough for a residual policy to
-    correct the line, not enough to throw the arm about. The spec is
-    unbounded so that its generated value is zeros, not its minimum.
+    Built-in mode: offsets (rad, within +-0.05) added to the controller's
+    joint targets: enough for a residual policy to correct the line, not
+    enough to throw the arm about. External mode: joint velocities (rad/s,
+    within the UR5e's +-pi). Either way `np.zeros(spec.shape)` follows the
+    plan (in the external mode, only while the policy is `policies.builtin`).
+    Values past the bounds are clipped; NaN, infinities, another shape or a
+    non-numeric type are a ValueError.
     """
-    return specs.Array((6,), np.float64, name="\t".join(j.name for j in self._arm.joints))
+    return self._action_spec
 
   def initialize_episode(self, physics, random_state):
     self._arm.configure_joints(physics, ur5e.START_POSE)
     if self._bound_physics is not physics:
-      self._kinematics = pen_kinematics.PenKinematics(physics, self._arm.joints, self._pen.tip_site)
-      self._actuator_ids = pen_kinematics.as_slice(physics.bind(self._arm.actuators).element_id)
-      self._velocity_lead_s = self._arm.servo_velocity_lead_s(physics)
-      self._step_and_lead_s = CONTROL_TIMESTEP_S + self._velocity_lead_s
-      self._stiffness = self._arm.servo_stiffness(physics)
-      self._data = physics.data.ptr
-      self._bound_physics = physics
+      self._bind(physics)
     self._recorder.clear()
+    self._watch.reset()
     self._done = False
+    self._fault = None
     self._update_target(0.0)
 
   def before_step(self, physics, action, random_state):
+    action = self._checked_action(action)
     data = self._data
-    kin = self._kinematics
-    # The plan now: the IK closes the error to it and feeds its velocity
-    # forward, which lands the tip on the plan's position at the step's end.
-    sample = self._update_target(data.time)
-    if sample.joint_pos is not None:
-      # Joint space: the velocity fed forward as below, and the acceleration
-      # too (the torque M qdd it takes, over the servo stiffness).
-      torque = np.zeros(physics.model.nv)
-      accel = np.zeros(physics.model.nv)
-      accel[kin.dof_index] = sample.joint_acc
-      mujoco.mj_mulM(physics.model.ptr, data, torque, accel)
-      ctrl = (sample.joint_pos + self._step_and_lead_s * sample.joint_vel +
-              torque[kin.dof_index] / self._stiffness)
+    q = data.qpos[self._kinematics.qpos_index]
+    if self._external:
+      ctrl = controller_lib.servo_targets(q, action, self._step_and_lead_s)
     else:
-      q = data.qpos[kin.qpos_index]
-      tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
-      joint_vel = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
-                                          tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
-      # Aim at q + dq dt, led by kv/kp dq to feed the velocity forward.
-      ctrl = q + self._step_and_lead_s * joint_vel
-    if action.any():
-      ctrl += np.clip(action, -_ACTION_LIMIT_RAD, _ACTION_LIMIT_RAD)
+      joint_vel = self._controller.joint_velocity(self._model, data, self._sample)
+      ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s)
+      if action.any():
+        ctrl += action
     data.ctrl[self._actuator_ids] = ctrl
 
   def after_step(self, physics, random_state):
     data = self._data
     kin = self._kinematics
     tip = data.site_xpos[kin.site_id]
+    distance = float(self._surface.signed_distance(tip))
+    fault = self._watch.check(data, distance, tip)
+    if fault is not None and fault.kind == "physics_diverged":
+      # MuJoCo has reset the state: there is nothing true left to record.
+      self._fault, self._done = fault, True
+      return
+    self._update_target(data.time)
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
     self._recorder.append(data.time, tip, self._target_pos, self._pen_down, self._move_index,
-                          self._surface.signed_distance(tip), data.site_xmat[kin.site_id, 2::3],
-                          q, qd)
+                          distance, data.site_xmat[kin.site_id, 2::3], q, qd)
+    if fault is not None:
+      self._fault, self._done = fault, True
+      return
     self._done = (data.time >= self._plan.duration_s and
                   np.abs(q - ur5e.START_POSE).max() < _AT_REST_RAD and
                   np.abs(qd).max() < _AT_REST_RADPS)
 
   def get_reward(self, physics):
-    tip = physics.data.site_xpos[self._kinematics.site_id]
-    return float(rewards.tolerance(np.linalg.norm(tip - self._target_pos),
-                                   bounds=(0.0, _REWARD_BOUND_M), margin=_REWARD_MARGIN_M))
+    """1 within 1 mm of the target, a Gaussian tail beyond: 0.1 at 6 mm, 1e-4 at 15 mm."""
+    tip = self._data.site_xpos[self._kinematics.site_id]
+    (x, y, z), (tx, ty, tz) = tip.tolist(), self._target_pos.tolist()
+    excess = math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2) - _REWARD_BOUND_M
+    if excess <= 0.0:
+      return 1.0
+    return math.exp(-0.5 * (excess / _REWARD_MARGIN_M * _REWARD_SCALE)**2)
 
   def should_terminate_episode(self, physics):
     return self._done
@@ -208,7 +235,43 @@ class WritingTask(composer.Task):
   def get_discount(self, physics):
     return 0.0 if self._done else 1.0
 
-  # -- What the task offers a user or a grader ------------------------------
+  @property
+  def visualize_reward(self):
+    """Always False: the scene is not coloured by reward (the tasks are in `suite.NO_REWARD_VIZ`)."""
+    return False
+
+  @visualize_reward.setter
+  def visualize_reward(self, value):
+    if value:
+      raise ValueError("the robowriter tasks do not colour the scene by reward (they are in "
+                       "dm_control.suite.NO_REWARD_VIZ); the ink shows how the pen did")
+
+  # -- What the task offers a controller, a user or a grader -----------------
+
+  @property
+  def controller(self):
+    """"builtin" or "external": what moves the arm (see the class docstring)."""
+    return "external" if self._external else "builtin"
+
+  @property
+  def fault(self):
+    """The `faults.Fault` that ended this episode early, or None."""
+    return self._fault
+
+  @property
+  def plan_sample(self):
+    """The plan's `PlanSample` now (at the physics' time)."""
+    return self._sample
+
+  @property
+  def kinematics(self):
+    """The pen tip's kinematics: `kinematics.at(q) -> (tip, jac_pos, pen_axis, jac_rot)`."""
+    return self._kinematics
+
+  @property
+  def builtin_controller(self):
+    """The `controller.BuiltinController` bound to the current physics (after a reset)."""
+    return self._controller
 
   @property
   def surface(self):
@@ -270,6 +333,44 @@ class WritingTask(composer.Task):
 
   # -- Internals --------------------------------------------------------------
 
+  def _bind(self, physics):
+    """Caches what each step needs of a (newly compiled) physics."""
+    self._kinematics = pen_kinematics.PenKinematics(physics, self._arm.joints, self._pen.tip_site)
+    self._actuator_ids = pen_kinematics.as_slice(physics.bind(self._arm.actuators).element_id)
+    self._step_and_lead_s = CONTROL_TIMESTEP_S + self._arm.servo_velocity_lead_s(physics)
+    self._controller = controller_lib.BuiltinController(
+        self._kinematics, self._ik, self._pen_axis, self._step_and_lead_s,
+        self._arm.servo_stiffness(physics))
+    # The nib touches the surface by design: the tip's depth is checked instead.
+    pen_body = [g for g in self._pen.mjcf_model.find_all("geom") if g.name != "nib"]
+    arm = self._arm.mjcf_model.find_all("geom", exclude_attachments=True)
+    self._watch = faults_lib.FaultWatch(
+        physics, [*arm, *pen_body], self._surface,
+        self._prop.material_bounds, self._prop.thickness_m, (ur5e.START_POSE, ik_lib.REST_POSE),
+        self._kinematics.qpos_index)
+    self._model = physics.model.ptr
+    self._data = physics.data.ptr
+    self._bound_physics = physics
+
+  def _checked_action(self, action):
+    """The action as (6,) float64 within the spec, or a ValueError saying what is wrong."""
+    spec = self._action_spec
+    if isinstance(action, np.ndarray) and action.dtype == np.float64 and action.shape == (6,):
+      array = action
+    else:
+      array = np.asarray(action)
+      if array.dtype.kind not in "iuf":
+        raise ValueError(f"the action must be {spec.shape[0]} real numbers (one per joint: "
+                         f"{spec.name.replace(chr(9), ', ')}), got {action!r}")
+      if array.shape != spec.shape:
+        raise ValueError(f"the action must have shape {spec.shape} (one number per joint), "
+                         f"got shape {array.shape}")
+      array = array.astype(np.float64)
+    if not np.isfinite(array).all():
+      bad = [j.name for j, v in zip(self._arm.joints, array) if not np.isfinite(v)]
+      raise ValueError(f"the action must be finite; got {array.tolist()} (not finite for {bad})")
+    return np.clip(array, spec.minimum, spec.maximum)
+
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
     if self._pen_mode == "vertical":
@@ -308,15 +409,16 @@ class WritingTask(composer.Task):
     return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end), law=law)
 
   def _update_target(self, t):
-    """Samples the plan at t; the recorded target is where it will be a step later."""
+    """Samples the plan at t: the controller's input and the observed target."""
     self._move_index, sample = self._plan.locate(t)
+    self._sample = sample
     if sample.tip_pos is not None:
-      self._target_pos = sample.tip_pos + CONTROL_TIMESTEP_S * sample.tip_vel
+      self._target_pos, self._target_vel = sample.tip_pos, sample.tip_vel
+      self._target_axis = self._pen_axis(sample.tip_pos)
     else:
-      self._target_pos = self._kinematics.tip_at(sample.joint_pos +
-                                                 CONTROL_TIMESTEP_S * sample.joint_vel)
+      tip, jac_pos, axis, _ = self._kinematics.at(sample.joint_pos)
+      self._target_pos, self._target_vel, self._target_axis = tip, jac_pos @ sample.joint_vel, axis
     self._pen_down = sample.pen_down
-    return sample
 
   def _make_observables(self):
     items = dict(
@@ -324,6 +426,8 @@ class WritingTask(composer.Task):
         joint_vel=lambda physics: physics.data.qvel[self._kinematics.dof_index].copy(),
         pen_tip_pos=lambda physics: physics.data.site_xpos[self._kinematics.site_id].copy(),
         pen_target_pos=lambda physics: np.array(self._target_pos),
+        pen_target_vel=lambda physics: np.array(self._target_vel),
+        pen_target_axis=lambda physics: np.array(self._target_axis),
         pen_down=lambda physics: np.array([float(self._pen_down)]),
         progress=lambda physics: np.array(
             [min(1.0, physics.data.time / self._plan.duration_s)]),

@@ -31,7 +31,7 @@ def _finished(case):
   env = robowriter_dmc.load(task_name, task_kwargs=dict(kwargs, time_limit=_TIME_LIMIT_S))
   timestep, steps = env.reset(), 0
   while not timestep.last():
-    timestep = env.step(env.action_spec().generate_value())
+    timestep = env.step(np.zeros(env.action_spec().shape))
     steps += 1
   return env, timestep, steps
 

@@ -1,0 +1,65 @@
+"""The built-in controller: the plan's target now -> joint velocities -> position-servo targets.
+
+The same controller moves the arm in the task's built-in mode and, as
+`policies.builtin`, through the action in the external mode: both feed the
+servos with `servo_targets`, so the two modes write the same ink.
+
+A position servo exerts kp (ctrl - q) - kv dq. Aiming it at
+q + (dt + kv/kp) dq* moves the joint by dq* dt over the step and feeds the
+velocity forward (the kv/kp lead cancels the damping's lag); docs/ik.md.
+"""
+
+import mujoco
+import numpy as np
+
+
+def servo_targets(joint_pos, joint_vel, step_and_lead_s):
+  """(6,) servo targets, rad, that move the joints at `joint_vel` (rad/s) from `joint_pos`.
+
+  Args:
+    joint_pos: (6,) joint angles now, rad.
+    joint_vel: (6,) wanted joint velocities, rad/s.
+    step_and_lead_s: (6,) the control step plus each servo's kv/kp, s.
+  """
+  return joint_pos + step_and_lead_s * joint_vel
+
+
+class BuiltinController:
+  """Damped-least-squares IK on the pen tip (and axis), joint-space tracking on joint moves.
+
+  Args:
+    kinematics: the task's `pen_kinematics.PenKinematics`.
+    ik: an `ik.DifferentialIK`.
+    pen_axis: function (3,) target -> (3,) unit pen axis wanted there.
+    step_and_lead_s: (6,) the control step plus each servo's kv/kp, s.
+    stiffness: (6,) each servo's kp, N m/rad.
+  """
+
+  def __init__(self, kinematics, ik, pen_axis, step_and_lead_s, stiffness):
+    self._kinematics = kinematics
+    self._ik = ik
+    self._pen_axis = pen_axis
+    self._step_and_lead_s = step_and_lead_s
+    self._stiffness = stiffness
+
+  def joint_velocity(self, model, data, sample):
+    """(6,) joint velocities, rad/s, toward the plan's `sample` now.
+
+    Args:
+      model, data: the `MjModel` and the `MjData` of the arm, kinematics current.
+      sample: the plan's `PlanSample` at `data.time`.
+    """
+    kin = self._kinematics
+    q = data.qpos[kin.qpos_index]
+    if sample.joint_pos is not None:
+      # Joint space: close the error within the step, feed the velocity forward,
+      # and the acceleration too (the torque M qdd it takes, over the stiffness).
+      torque = np.zeros(model.nv)
+      accel = np.zeros(model.nv)
+      accel[kin.dof_index] = sample.joint_acc
+      mujoco.mj_mulM(model, data, torque, accel)
+      return (sample.joint_pos - q) / self._step_and_lead_s + sample.joint_vel + (
+          torque[kin.dof_index] / (self._stiffness * self._step_and_lead_s))
+    tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
+    return self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
+                                   tip_axis, jac_rot, self._pen_axis(sample.tip_pos))

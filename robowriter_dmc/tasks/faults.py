@@ -1,0 +1,167 @@
+"""What would break a real arm: the pen driven through the surface, the arm into it or into itself.
+
+The scene has no contacts (the controller holds the pen on the surface), so
+nothing in the physics stops a policy from pushing the arm through the desk.
+`FaultWatch` looks for it instead, and the task ends the episode on the first
+`Fault`:
+
+- the pen tip deeper than `PEN_DEPTH_LIMIT_M` into the material (the desk's
+  paper or the spherical cap), from the tip's signed distance, every step;
+- a link or the pen's barrel into the material: each capsule or cylinder
+  of the arm and pen is checked as its axis' end and middle points with its
+  radius, against the surface's signed distance, every few steps. Within
+  `_BASE_CLEARANCE_M` of the base axis the shoulder sweeps over the near
+  edge of the sheet (and under a bowl's rising rim) by construction, so the
+  material counts only beyond it;
+- the arm into itself: MuJoCo's collision detection on a copy of the model
+  in which the arm's and pen's geoms collide (links that touch by
+  construction, at the start and rest poses, excepted), every few steps;
+- the physics diverging: MuJoCo's bad-state warnings (it then resets the
+  state), every step.
+"""
+
+import dataclasses
+
+import mujoco
+import numpy as np
+
+PEN_DEPTH_LIMIT_M = 0.005
+# Links may graze the material by this much before it counts.
+_BODY_TOLERANCE_M = 0.001
+_SELF_TOLERANCE_M = 0.001
+_BASE_CLEARANCE_M = 0.25
+# Steps between the geometric checks (the tip's depth is checked every step).
+_CHECK_EVERY = 10
+_DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+                        mujoco.mjtWarning.mjWARN_BADQPOS)
+FAULT_KINDS = ("pen_through_surface", "arm_hit_surface", "self_collision", "physics_diverged")
+
+
+@dataclasses.dataclass(frozen=True)
+class Fault:
+  """Why an episode was ended early.
+
+  Attributes:
+    kind: one of `FAULT_KINDS`.
+    time_s: simulated time at which it was found, seconds.
+    detail: what happened, in words.
+  """
+  kind: str
+  time_s: float
+  detail: str
+
+  def __str__(self):
+    return f"{self.kind} at t = {self.time_s:.3f} s: {self.detail}"
+
+
+class FaultWatch:
+  """Checks one physics for faults, step by step.
+
+  Args:
+    physics: the environment's physics.
+    arm_geoms: the MJCF geoms of the arm and the pen's body (not its nib).
+    surface: the task's `Surface`.
+    material_bounds: (x_min, y_min, x_max, y_max) of the material that has
+      the surface (the desk top, the cap), metres.
+    thickness_m: the material's thickness under the surface, metres.
+    rest_poses: joint poses at which touching links are touching by design.
+    qpos_index: the arm's joints in qpos.
+  """
+
+  def __init__(self, physics, arm_geoms, surface, material_bounds, thickness_m, rest_poses,
+               qpos_index):
+    model = physics.model.ptr
+    self._surface = surface
+    self._bounds = material_bounds
+    self._thickness_m = thickness_m
+    self._geom_ids = np.asarray(physics.bind(arm_geoms).element_id)
+    self._names = [physics.model.id2name(int(i), "geom") for i in self._geom_ids]
+    self._radius = model.geom_size[self._geom_ids, 0]
+    self._half_length = np.where(
+        np.isin(model.geom_type[self._geom_ids],
+                (mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_CYLINDER)),
+        model.geom_size[self._geom_ids, 1], 0.0)
+    self._qpos_index = qpos_index
+    # A copy of the model in which only the arm's and pen's geoms collide.
+    self._collision_model = model.__copy__()
+    self._collision_model.geom_contype[:] = 0
+    self._collision_model.geom_conaffinity[:] = 0
+    self._collision_model.geom_contype[self._geom_ids] = 1
+    self._collision_model.geom_conaffinity[self._geom_ids] = 1
+    # The broad phase filters bodies by these, which the compiler derived from the geoms'.
+    bodies = model.geom_bodyid[self._geom_ids]
+    self._collision_model.body_contype[:] = 0
+    self._collision_model.body_conaffinity[:] = 0
+    self._collision_model.body_contype[bodies] = 1
+    self._collision_model.body_conaffinity[bodies] = 1
+    self._collision_data = mujoco.MjData(self._collision_model)
+    self._touching_by_design = set()
+    for pose in rest_poses:
+      self._touching_by_design |= set(self._contacts(pose, tolerance_m=-np.inf))
+    self._steps = 0
+
+  def reset(self):
+    self._steps = 0
+
+  def check(self, data, tip_distance_m, tip_pos):
+    """The first `Fault` found in this step's state, or None.
+
+    Args:
+      data: the physics' `MjData`, after the step.
+      tip_distance_m: the pen tip's signed distance to the surface, m.
+      tip_pos: (3,) the pen tip, m.
+    """
+    time_s = float(data.time)
+    for kind in _DIVERGENCE_WARNINGS:
+      if data.warning[kind].number:
+        return Fault("physics_diverged", time_s,
+                     f"MuJoCo found {mujoco.mjtWarning(kind).name[7:].lower()} values and reset "
+                     "the state (the simulation became unstable)")
+    if tip_distance_m < -PEN_DEPTH_LIMIT_M and self._over_material(tip_pos[None])[0]:
+      return Fault("pen_through_surface", time_s,
+                   f"the pen tip went {-1e3 * tip_distance_m:.1f} mm into the surface "
+                   f"(at most {1e3 * PEN_DEPTH_LIMIT_M:.0f} mm)")
+    self._steps += 1
+    if self._steps % _CHECK_EVERY:
+      return None
+    return self._body_fault(data, time_s) or self._self_collision(data, time_s)
+
+  def _over_material(self, points, clearance_m=0.0):
+    x_min, y_min, x_max, y_max = self._bounds
+    return ((points[:, 0] >= x_min) & (points[:, 0] <= x_max) &
+            (points[:, 1] >= y_min) & (points[:, 1] <= y_max) &
+            (np.hypot(points[:, 0], points[:, 1]) > clearance_m))
+
+  def _body_fault(self, data, time_s):
+    centre = data.geom_xpos[self._geom_ids]
+    axis = data.geom_xmat[self._geom_ids][:, 2::3]  # the geom frame's z axis (a column)
+    offsets = self._half_length[:, None] * axis
+    points = np.concatenate([centre - offsets, centre, centre + offsets])
+    radius = np.tile(self._radius, 3)
+    depth = radius - self._surface.signed_distance(points)  # > 0: inside the material
+    inside = ((depth > _BODY_TOLERANCE_M) & (depth < self._thickness_m + 2 * radius) &
+              self._over_material(points, _BASE_CLEARANCE_M))
+    if not inside.any():
+      return None
+    worst = int(np.argmax(np.where(inside, depth, -np.inf)))
+    return Fault("arm_hit_surface", time_s,
+                 f"{self._names[worst % len(self._names)]} went {1e3 * depth[worst]:.1f} mm "
+                 "into the surface")
+
+  def _self_collision(self, data, time_s):
+    hits = [pair for pair in self._contacts(data.qpos[self._qpos_index], _SELF_TOLERANCE_M)
+            if pair not in self._touching_by_design]
+    if not hits:
+      return None
+    names = [self._collision_model.geom(i).name for i in hits[0]]
+    return Fault("self_collision", time_s, f"{names[0]} hit {names[1]}")
+
+  def _contacts(self, joint_pos, tolerance_m):
+    """Sorted geom-id pairs that overlap by more than `tolerance_m` at `joint_pos`."""
+    data = self._collision_data
+    data.qpos[self._qpos_index] = joint_pos
+    mujoco.mj_kinematics(self._collision_model, data)
+    mujoco.mj_collision(self._collision_model, data)
+    contacts = data.contact
+    return [tuple(sorted(int(g) for g in pair))
+            for pair, dist in zip(contacts.geom, contacts.dist) if dist < -tolerance_m]

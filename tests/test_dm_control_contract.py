@@ -1,0 +1,60 @@
+"""dm_control's own `suite/suite_test.py`, from the installed dm_control, over the robowriter tasks.
+
+The test module builds its parameters from `suite.ALL_TASKS` and
+`suite.REWARD_VIZ` when it is imported; it is imported here with
+`ALL_TASKS` narrowed to the robowriter domain (and restored at once), so its
+tests run over our four tasks only, unchanged.
+
+Our tasks are in `suite.NO_REWARD_VIZ` (they do not colour the scene by
+reward), so the suite's `test_visualize_reward`, which runs over
+`REWARD_VIZ` only, has no cases for them. absl refuses a parameter list
+that is empty, so the module is imported with our tasks in its place, and
+the cases that generates are taken out again below: not skipped, absent, as
+in the suite's own run.
+"""
+
+import importlib
+import sys
+from unittest import mock
+
+from dm_control import suite
+
+import robowriter_dmc  # noqa: F401  (registers the domain)
+from robowriter_dmc import suite as robowriter_suite
+
+
+def _import_suite_test():
+  ours = tuple(t for t in suite.ALL_TASKS if t[0] == robowriter_suite.DOMAIN)
+  assert len(ours) == 4, ours
+  sys.modules.pop("dm_control.suite.suite_test", None)
+  assert not set(ours) & set(suite.REWARD_VIZ)
+  with mock.patch.object(suite, "ALL_TASKS", ours), mock.patch.object(suite, "REWARD_VIZ", ours):
+    return importlib.import_module("dm_control.suite.suite_test")
+
+
+_suite_test = _import_suite_test()
+_NOT_OURS = [n for n in dir(_suite_test.SuiteTest) if n.startswith("test_visualize_reward")]
+_RANDOMIZED = [n for n in dir(_suite_test.SuiteTest)
+               if n.startswith("test_initial_state_is_randomized")]
+_FIXED_START = ("the course brief fixes the start pose q = [0, -2.32, -1.38, -2.45, 1.57, 0]: "
+                "every episode starts there, so two initial states are identical by design")
+
+
+def _skipped(self):
+  self.skipTest(_FIXED_START)
+
+
+class TestRobowriterKeepsTheSuiteContract(_suite_test.SuiteTest):
+  """Every test of dm_control's SuiteTest, over the four tasks; one skipped, for the reason below."""
+
+  locals().update(dict.fromkeys(_NOT_OURS))  # REWARD_VIZ's cases: none of ours (see above)
+  locals().update(dict.fromkeys(_RANDOMIZED, _skipped))  # the one test that contradicts the brief
+
+
+def test_the_suite_test_ran_over_our_tasks_only():
+  names = [n for n in dir(TestRobowriterKeepsTheSuiteContract) if n.startswith("test_task_conforms")]
+  assert len(names) == 4 and len(_RANDOMIZED) == 4  # one per robowriter task
+  # No task of ours claims reward visualisation, so that test has no cases here.
+  assert _NOT_OURS and all(getattr(TestRobowriterKeepsTheSuiteContract, n) is None
+                           for n in _NOT_OURS)
+  assert all((robowriter_suite.DOMAIN, t) in suite.NO_REWARD_VIZ for t in robowriter_dmc.ALL_TASKS)

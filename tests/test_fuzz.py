@@ -1,0 +1,83 @@
+"""Fuzzing: random texts, random task_kwargs and random actions at the four tasks.
+
+The only outcomes allowed: a `ValueError` (the documented answer to bad input,
+at `load` or at `step`), or an episode that runs to its end (finished,
+faulted or time-limited). Anything else, any other exception, fails.
+"""
+
+import hypothesis
+from hypothesis import strategies as st
+import numpy as np
+
+import robowriter_dmc
+from robowriter_dmc import policies
+
+_JUNK = st.one_of(st.none(), st.booleans(), st.integers(-10, 10),
+                  st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=5))
+_SETTINGS = {
+    "controller": st.sampled_from(["builtin", "external"]),
+    "timing": st.sampled_from(["blended", "minjerk"]),
+    "pen": st.sampled_from(["vertical", "normal"]),
+    "font": st.sampled_from(["hershey:futural", "hershey:scripts"]),
+    "height": st.floats(0.005, 0.06),
+    "wrap": st.booleans(),
+    "damping": st.floats(0.0, 0.5),
+    "pen_speed": st.floats(0.05, 0.5),
+    "radius": st.floats(0.85, 5.0),
+    "convex": st.booleans(),
+    "random": st.integers(0, 2**32 - 1),
+}
+# A short text: mostly of characters the fonts have, sometimes of anything at all.
+_WRITABLE = st.text(st.sampled_from("AbZ09,.!? 李昂"), min_size=1, max_size=4)
+_TEXT = st.one_of(_WRITABLE, _WRITABLE, _WRITABLE, st.text(max_size=4))
+_ACTION = st.one_of(
+    st.lists(st.floats(-10, 10), min_size=6, max_size=6).map(np.array),
+    st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=6, max_size=6)
+    .map(np.array),
+    st.lists(st.floats(-1, 1), min_size=0, max_size=8).map(np.array),
+    _JUNK)
+
+
+@st.composite
+def _task_kwargs(draw):
+  task = draw(st.sampled_from(robowriter_dmc.ALL_TASKS))
+  kwargs = {}
+  if task.endswith("_text"):
+    kwargs["text"] = draw(_TEXT)
+  else:
+    kwargs.update(name=draw(_TEXT), pinyin=draw(_TEXT), student_id=draw(_TEXT))
+  keys = sorted(k for k in _SETTINGS if task.startswith("sphere") or k not in ("radius", "convex"))
+  for key in draw(st.sets(st.sampled_from(keys), max_size=4)):
+    junk = draw(st.integers(0, 3)) == 0
+    kwargs[key] = draw(_JUNK if junk else _SETTINGS[key])
+  return task, kwargs
+
+
+@hypothesis.settings(max_examples=40, deadline=None, derandomize=True,
+                     suppress_health_check=[hypothesis.HealthCheck.too_slow])
+@hypothesis.given(_task_kwargs(), st.lists(_ACTION, max_size=30))
+def test_any_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, actions):
+  task, kwargs = task_and_kwargs
+  try:
+    env = robowriter_dmc.load(task, task_kwargs=kwargs)
+  except ValueError as error:
+    assert str(error)
+    hypothesis.event("refused at load: " + str(error)[:40])
+    return
+  hypothesis.event(f"episode: {task}, {env.task.controller}")
+  timestep = env.reset()
+  for action in actions:
+    try:
+      timestep = env.step(action)
+    except ValueError as error:
+      assert str(error)
+      hypothesis.event("an action refused")
+    if timestep.last():
+      return
+  # Then follow the plan to the end: the built-in controller recovers, or a fault ends it.
+  follow = (policies.builtin(env) if env.task.controller == "external" else
+            lambda _: np.zeros(6))
+  while not timestep.last():
+    timestep = env.step(follow(timestep))
+  hypothesis.event("ended by a fault" if env.task.fault else "ran to its end")
+  assert env.physics.time() <= env._time_limit + 0.002  # pylint: disable=protected-access
