@@ -32,12 +32,15 @@ test: setup
 	$(BIN)/python -m pytest tests notebooks --nbval-lax -p no:cacheprovider
 
 # The benchmarks (not timed tests): bench-only packages, then the tables of
-# docs/motion.md and README.md.
+# docs/motion.md, docs/control.md and README.md.
 bench: setup
 	$(BIN)/pip install --quiet --disable-pip-version-check -r bench/environment.txt
 	$(BIN)/python bench/tasks.py
 	$(BIN)/python bench/layout.py
 	$(BIN)/python bench/motion.py
+	$(BIN)/python bench/env_step.py
+	$(BIN)/python examples/jacobian_transpose_policy.py
+	$(BIN)/python bench/long_text.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -29,7 +29,7 @@ _TASKS = ("plane_name", "plane_text", "sphere_name", "sphere_text")
 # What one env.step spends its time in, by the functions that do it.
 _PARTS = (("task.before_step (controller, IK)", "writing.py", "before_step"),
           ("task.after_step (record, faults, plan)", "writing.py", "after_step"),
-          ("physics step", "engine.py", "step"),
+          ("physics step (with its checks)", "engine.py", "step"),
           ("observations (update and read)", "updater.py", "update"),
           ("observations (get)", "updater.py", "get_observation"),
           ("reward", "writing.py", "get_reward"))
@@ -56,7 +56,8 @@ def _profile():
     env.step(zeros)
   profile.disable()
   stats = pstats.Stats(profile).stats
-  total = sum(v[2] for k, v in stats.items() if k[2] == "step" and k[0].endswith("environment.py"))
+  total = sum(v[3] for k, v in stats.items()
+              if k[2] == "step" and k[0].endswith("composer/environment.py"))
   print(f"\nwhere one env.step goes (plane_text, cProfile, {1e6 * total / 5000:.0f} us/step "
         "under the profiler):")
   for label, filename, function in _PARTS:

@@ -2,11 +2,12 @@
 
     MUJOCO_GL=egl .venv/bin/python bench/long_text.py
 
-Runs the episode three times on one environment (the fast runner) and
-reports each run's simulated and wall time, the process's peak resident
-memory, and what Python holds after each episode (tracemalloc): the record
-grows with the episode's length and nothing else, so the second and third
-episodes hold what the first did.
+Texts of 125, 250 and 500 characters, each run once (the fast runner), then
+the 500 twice more on the same environment. Each run: simulated and wall
+time, what Python holds after it (tracemalloc: the plan and the record,
+both of the episode's length, so about the same bytes a step whatever the
+length) and the process's peak resident memory; the repeated episodes hold
+what the first did.
 """
 
 import os
@@ -35,24 +36,32 @@ def text_of(length):
   return text[:length].rstrip() + "." if len(text) > length else text
 
 
+def _episode_line(label, env, run):
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  held_mb = tracemalloc.get_traced_memory()[0] / 2**20
+  peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+  ended = ("back at the start" if run.terminated and not run.fault else
+           run.fault or "at the time limit")
+  print(f"{label}: {run.steps} steps, simulated {run.simulated_s:.1f} s in {run.wall_s:.1f} s "
+        f"wall ({run.real_time_factor:.1f}x), ended {ended}; ink {figures['ink_polylines']}/"
+        f"{figures['planned_strokes']} strokes; Python holds {held_mb:.0f} MB "
+        f"({1e6 * held_mb / run.steps:.0f} B a step); peak resident {peak_mb:.0f} MB")
+
+
 def main():
-  text = text_of(500)
   tracemalloc.start()
-  started = time.perf_counter()
-  env = robowriter_dmc.load("plane_text", task_kwargs={"text": text, "wrap": True})
-  print(f"{len(text)} characters, {len(env.task.layout.strokes)} strokes; built and planned in "
-        f"{time.perf_counter() - started:.1f} s; plan {env.task.plan.duration_s:.0f} s, "
-        f"time limit {env._time_limit:.0f} s")  # pylint: disable=protected-access
-  for episode in range(3):
-    run = runner.run_episode(env)
-    figures = report.evaluate(env.task, wall_time_s=run.wall_s)
-    held_mb = tracemalloc.get_traced_memory()[0] / 2**20
-    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"episode {episode + 1}: {run.steps} steps, simulated {run.simulated_s:.1f} s in "
-          f"{run.wall_s:.1f} s wall ({run.real_time_factor:.1f}x), ended "
-          f"{'back at the start' if run.terminated and not run.fault else run.fault or 'at the limit'}"
-          f"; ink {figures['ink_polylines']}/{figures['planned_strokes']} strokes; Python holds "
-          f"{held_mb:.0f} MB; peak resident {peak_mb:.0f} MB")
+  env = None
+  for length in (125, 250, 500):
+    env = None  # the last one's memory is let go first
+    text = text_of(length)
+    started = time.perf_counter()
+    env = robowriter_dmc.load("plane_text", task_kwargs={"text": text, "wrap": True})
+    print(f"{len(text)} characters, {len(env.task.layout.strokes)} strokes: built and planned in "
+          f"{time.perf_counter() - started:.1f} s; plan {env.task.plan.duration_s:.0f} s, default "
+          f"time limit {env._time_limit:.0f} s")  # pylint: disable=protected-access
+    _episode_line("  episode 1", env, runner.run_episode(env))
+  for episode in (2, 3):  # the same environment again: nothing accumulates
+    _episode_line(f"  episode {episode}", env, runner.run_episode(env))
 
 
 if __name__ == "__main__":

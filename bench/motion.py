@@ -34,7 +34,7 @@ from robowriter_dmc import lookahead
 from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import report
 from robowriter_dmc import runner
-from robowriter_dmc.tasks import writing
+from robowriter_dmc.tasks import episode
 from bench import ik_vs_mink
 from bench import toppra_bound
 
@@ -67,7 +67,7 @@ def _bound(task_name):
   limits = lookahead.BlendedTiming()
   strokes = toppra_bound.plan_joint_paths(task_name)
   return toppra_bound.path_time_lower_bound(strokes, limits.pen_speed_mps, limits.pen_accel_mps2,
-                                            writing.JOINT_SPEED_LIMIT_RADPS)
+                                            episode.JOINT_SPEED_LIMIT_RADPS)
 
 
 def _stroke_speeds(env, stroke):

@@ -23,11 +23,9 @@ import numpy as np
 
 # The course brief's rest pose: elbow up, wrist down, pen over the writing area.
 REST_POSE = np.array([-1.57, -1.57, 1.57, -1.57, -1.57, 0.0])
-# Singular values below this fraction of the largest count as zero when the
-# null space is formed (`pen_speed_limits`), and the vanishing damping of the
-# controller's null-space inverse: J J^T's entries are of order 0.1 to 1 (m,
+# The vanishing damping of the undamped inverses (the controller's null-space
+# projector, `pen_speed_limits`): J J^T's entries are of order 0.1 to 1 (m,
 # and unit axis rows), so this is exact to 1e-12 away from singularities.
-_NULL_SPACE_RCOND = 1e-6
 _NULL_SPACE_DAMPING = 1e-12
 
 
@@ -187,18 +185,29 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
   axes = None if target_axis is None else np.broadcast_to(target_axis, points.shape)
   q = np.array(q_start, dtype=float)
   limits = []
+  state = kinematics(q)
   for i in picked:
     held = None if axes is None else axes[i]
     for _ in range(newton_steps):
-      tip, jac_pos, axis, jac_rot = kinematics(q)
-      jacobian, error = _task(tip, jac_pos, axis, jac_rot, points[i], held)
-      q = q + np.linalg.pinv(jacobian, rcond=_NULL_SPACE_RCOND) @ error
-    tip, jac_pos, axis, jac_rot = kinematics(q)
-    jacobian, _ = _task(tip, jac_pos, axis, jac_rot, points[i], held)
+      jacobian, error = _task(*state, points[i], held)
+      q = q + _least_norm(jacobian, error)
+      state = kinematics(q)  # also the next point's first
+    jacobian, _ = _task(*state, points[i], held)
     wanted = np.concatenate([tangents[i], np.zeros(len(jacobian) - 3)])
-    rates = np.abs(np.linalg.pinv(jacobian, rcond=_NULL_SPACE_RCOND) @ wanted)
+    rates = np.abs(_least_norm(jacobian, wanted))
     limits.append(joint_speed_radps / max(rates.max(), 1e-12))
   return np.interp(np.arange(len(points)), picked, limits), q
+
+
+def _least_norm(jacobian, task_vector):
+  """J+ v for a wide J of full row rank: J^T (J J^T)^-1 v, damped by a vanishing amount.
+
+  The same as the pseudo-inverse away from singularities (where planned
+  paths stay), from one small solve instead of an SVD.
+  """
+  gram = jacobian @ jacobian.T
+  gram[np.diag_indices_from(gram)] += _NULL_SPACE_DAMPING
+  return jacobian.T @ np.linalg.solve(gram, task_vector)
 
 
 def _task(tip, jac_pos, axis, jac_rot, target_pos, target_axis):

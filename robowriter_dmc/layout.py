@@ -196,7 +196,7 @@ def _largest_height(text, glyphs, space, wrap, width_m, room_m, max_height_m):
   """The largest cap height up to `max_height_m` at which the text fits (wrapped if asked)."""
   if not wrap:
     widest, top, bottom = _block(_lines(text, glyphs, space, None))
-    return min(max_height_m, width_m / max(widest, 1e-9), room_m / (top - bottom))
+    return min(max_height_m, width_m / max(widest, 1e-9), room_m / max(top - bottom, 1e-9))
   def fits(h):
     return _fits(_lines(text, glyphs, space, width_m / h), h, width_m, room_m)
   if fits(max_height_m):

@@ -30,8 +30,9 @@ _DAMPING_RANGE = (0.0, 1.0)
 _HEIGHT_RANGE_M = (0.0, 0.5)
 # dm_control.suite's tag for tasks that do not colour the scene by reward.
 _NO_REWARD_VIZ = "no_reward_visualization"
-# composer.Environment's keywords, and the suite's flat_observation.
-_ENVIRONMENT_KWARGS = ("flat_observation", "n_sub_steps", "raise_exception_on_physics_error",
+# composer.Environment's keywords, and the suite's flat_observation. Not its
+# deprecated n_sub_steps: the controller is tuned to one 2 ms physics step a step.
+_ENVIRONMENT_KWARGS = ("flat_observation", "raise_exception_on_physics_error",
                        "strip_singleton_obs_buffer_dim", "max_reset_attempts",
                        "recompile_mjcf_every_episode", "fixed_initial_state",
                        "delayed_observation_padding", "legacy_step")

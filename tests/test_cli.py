@@ -71,3 +71,47 @@ def test_a_failed_video_leaves_nothing_behind(tmp_path):
       video.append(np.zeros((64, 64, 3), np.uint8))
       raise RuntimeError("the run failed")
   assert not list(tmp_path.iterdir())
+
+
+def test_run_grades_a_students_policy_from_a_file(tmp_path, capsys):
+  student = tmp_path / "my_controller.py"
+  student.write_text("from robowriter_dmc import policies\n\n"
+                     "def make_policy(env):\n  return policies.jacobian_transpose(env)\n")
+  out = tmp_path / "out"
+  code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(out), "--quiet",
+                   "--image-size", "160x120", "--cameras", "top_down",
+                   "--policy", f"{student}:make_policy"])
+  assert code == 0, capsys.readouterr().err
+  figures = json.loads((out / "plane_text_report.json").read_text())
+  assert figures["controller"] == "external" and figures["policy"].endswith(":make_policy")
+  assert figures["task_kwargs"]["controller"] == "external" and figures["fault"] is None
+  assert figures["ink_polylines"] >= figures["planned_strokes"] == 5
+  assert 0.2 < figures["pen_down_line_error_rms_mm"] < 3.0  # the baseline's, not the built-in's
+
+
+def test_a_policy_that_does_not_import_is_a_message_and_no_files(tmp_path, capsys):
+  broken = tmp_path / "broken.py"
+  broken.write_text("import numpy as np\nthis is not python\n")
+  out = tmp_path / "out"
+  assert cli.main(["run", "plane_text", "--out", str(out), "--policy", f"{broken}:make"]) == 2
+  assert "does not import" in capsys.readouterr().err
+  assert not out.exists()
+
+
+def test_a_policy_that_breaks_the_pen_fails_the_run(tmp_path, capsys):
+  student = tmp_path / "press.py"
+  student.write_text(
+      "import numpy as np\n\n"
+      "def make(env):\n"
+      "  def policy(timestep):\n"
+      "    _, jac, _, _ = env.task.kinematics.at(timestep.observation['joint_pos'])\n"
+      "    return np.linalg.pinv(jac) @ np.array([0.0, 0.0, -0.3])\n"
+      "  return policy\n")
+  out = tmp_path / "out"
+  code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(out), "--quiet",
+                   "--image-size", "160x120", "--cameras", "top_down", "--policy",
+                   f"{student}:make"])
+  assert code == 1
+  assert "ended early" in capsys.readouterr().err
+  figures = json.loads((out / "plane_text_report.json").read_text())
+  assert figures["fault"].startswith(("pen_through_surface", "arm_hit_surface"))

@@ -16,8 +16,9 @@ nothing in the physics stops a policy from pushing the arm through the desk.
 - the arm into itself: MuJoCo's collision detection on a copy of the model
   in which the arm's and pen's geoms collide (links that touch by
   construction, at the start and rest poses, excepted), every few steps;
-- the physics diverging: MuJoCo's bad-state warnings (it then resets the
-  state), every step.
+- the physics diverging: MuJoCo then warns of bad values and resets the
+  state, time included; the clock going back is checked every step, and
+  the warnings say which values were bad.
 """
 
 import dataclasses
@@ -98,10 +99,11 @@ class FaultWatch:
     self._touching_by_design = set()
     for pose in rest_poses:
       self._touching_by_design |= set(self._contacts(pose, tolerance_m=-np.inf))
-    self._steps = 0
+    self.reset()
 
   def reset(self):
     self._steps = 0
+    self._last_time_s = -np.inf
 
   def check(self, data, tip_distance_m, tip_pos):
     """The first `Fault` found in this step's state, or None.
@@ -111,12 +113,14 @@ class FaultWatch:
       tip_distance_m: the pen tip's signed distance to the surface, m.
       tip_pos: (3,) the pen tip, m.
     """
-    time_s = float(data.time)
-    for kind in _DIVERGENCE_WARNINGS:
-      if data.warning[kind].number:
-        return Fault("physics_diverged", time_s,
-                     f"MuJoCo found {mujoco.mjtWarning(kind).name[7:].lower()} values and reset "
-                     "the state (the simulation became unstable)")
+    time_s = data.time
+    if time_s < self._last_time_s:  # a reset inside the step: MuJoCo found bad values
+      bad = [mujoco.mjtWarning(k).name[10:].lower() for k in _DIVERGENCE_WARNINGS
+             if data.warning[k].number]
+      return Fault("physics_diverged", self._last_time_s,
+                   f"MuJoCo found bad {' and '.join(bad) or 'state'} values and reset the state "
+                   "(the simulation became unstable)")
+    self._last_time_s = time_s
     if tip_distance_m < -PEN_DEPTH_LIMIT_M and self._over_material(tip_pos[None])[0]:
       return Fault("pen_through_surface", time_s,
                    f"the pen tip went {-1e3 * tip_distance_m:.1f} mm into the surface "

@@ -16,7 +16,6 @@ then a Gaussian tail, 0.1 at 6 mm (`dm_control.utils.rewards.tolerance`'s
 shape, bounds 1 mm, margin 5 mm).
 """
 
-import dataclasses
 import math
 
 from dm_control import composer
@@ -27,7 +26,6 @@ import numpy as np
 
 from robowriter_dmc import ik as ik_lib
 from robowriter_dmc import layout as layout_lib
-from robowriter_dmc import lookahead
 from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import surfaces
 from robowriter_dmc.entities import arena as arena_lib
@@ -36,25 +34,16 @@ from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
 from robowriter_dmc.entities import ur5e
 from robowriter_dmc.tasks import controller as controller_lib
+from robowriter_dmc.tasks import episode
 from robowriter_dmc.tasks import faults as faults_lib
 from robowriter_dmc.tasks import ink as ink_lib
 from robowriter_dmc.tasks import pen_kinematics
 
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
-PEN_MODES = ("vertical", "normal")
+PEN_MODES = episode.PEN_MODES
 CONTROLLERS = ("builtin", "external")
-_PEN_DOWN_AXIS = np.array([0.0, 0.0, -1.0])
-# The UR5e's joints reach pi rad/s; planned motion keeps a quarter in reserve.
-JOINT_SPEED_LIMIT_RADPS = 0.75 * np.pi
 # The UR5e's joint speed limit: the external mode's action bound.
 MAX_JOINT_SPEED_RADPS = np.pi
-# Joint-space approach and return: the fastest joint's speed and acceleration,
-# the smoothing of the profile, and its resolution. The motion is fed forward
-# exactly, so it may come closer to the limit than the writing does.
-_JOINT_SPEED_RADPS = 0.9 * np.pi
-_JOINT_ACCEL_RADPS2 = 15.0
-_JOINT_SMOOTHING_S = 0.05
-_JOINT_MOVE_SAMPLES = 200
 # "Back at the start pose and still": the episode ends within these.
 _AT_REST_RAD = 2e-3
 _AT_REST_RADPS = 5e-3
@@ -138,10 +127,8 @@ class WritingTask(composer.Task):
     # Building it here reports unreachable text before any episode runs.
     scratch = mjcf.Physics.from_mjcf_model(self._arena.mjcf_model)
     self._kinematics = pen_kinematics.PenKinematics(scratch, self._arm.joints, self._pen.tip_site)
-    if isinstance(policy, lookahead.BlendedTiming):
-      policy = dataclasses.replace(policy, joint_speed_caps=self._joint_speed_caps())
-    self._strokes = plan_lib.plan_strokes(self._layout, surface, policy, lift_m=lift_m)
-    self._plan = self._build_plan()
+    self._plan = episode.plan_episode(self._layout, surface, pen, policy, self._kinematics.at,
+                                      lift_m=lift_m, clock_s=CONTROL_TIMESTEP_S)
     self._bound_physics = None
     self._recorder = ink_lib.TipRecorder()
     self._sample = None
@@ -173,6 +160,9 @@ class WritingTask(composer.Task):
     non-numeric type are a ValueError.
     """
     return self._action_spec
+
+  def after_compile(self, physics, random_state):
+    self._bind(physics)  # before the observables are first read
 
   def initialize_episode(self, physics, random_state):
     self._arm.configure_joints(physics, ur5e.START_POSE)
@@ -356,6 +346,8 @@ class WritingTask(composer.Task):
     """The action as (6,) float64 within the spec, or a ValueError saying what is wrong."""
     spec = self._action_spec
     if isinstance(action, np.ndarray) and action.dtype == np.float64 and action.shape == (6,):
+      if not action.any():  # zeros, the common case: finite and within any bounds
+        return action
       array = action
     else:
       array = np.asarray(action)
@@ -373,40 +365,7 @@ class WritingTask(composer.Task):
 
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
-    if self._pen_mode == "vertical":
-      return _PEN_DOWN_AXIS
-    return -self._surface.normal(target)[0]
-
-  def _joint_speed_caps(self):
-    """The timing's joint-speed cap: a function of each path, walked in plan order."""
-    first = self._surface.project(self._layout.strokes[0].segments[0][0])[0]
-    state = {"q": ik_lib.solve(self._kinematics.at, ik_lib.REST_POSE, first, self._pen_axis(first))}
-
-    def caps(points):
-      axes = _PEN_DOWN_AXIS if self._pen_mode == "vertical" else -self._surface.normal(points)
-      limits, state["q"] = ik_lib.pen_speed_limits(self._kinematics.at, state["q"], points,
-                                                    JOINT_SPEED_LIMIT_RADPS, axes)
-      return limits
-    return caps
-
-  def _build_plan(self):
-    """Joins the approach, the strokes and the return into one `Plan`."""
-    start, end = self._strokes[0].start, self._strokes[-1].end
-    q_first = ik_lib.solve(self._kinematics.at, ik_lib.REST_POSE, start, self._pen_axis(start))
-    q_last = ik_lib.solve(self._kinematics.at, q_first, end, self._pen_axis(end))
-    return plan_lib.Plan([self._joint_move(ur5e.START_POSE, q_first), *self._strokes,
-                          self._joint_move(q_last, ur5e.START_POSE)], clock_s=CONTROL_TIMESTEP_S)
-
-  @staticmethod
-  def _joint_move(q_start, q_end):
-    """Approach or return: the fastest joint at most _JOINT_SPEED_RADPS, smoothed."""
-    distance = float(np.abs(np.asarray(q_end) - q_start).max())
-    arc = np.linspace(0.0, distance, _JOINT_MOVE_SAMPLES)
-    caps = np.full(len(arc), _JOINT_SPEED_RADPS)
-    caps[[0, -1]] = 0.0
-    law = lookahead.time_law(arc, lookahead.forward_backward(arc, caps, _JOINT_ACCEL_RADPS2),
-                             _JOINT_SMOOTHING_S)
-    return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end), law=law)
+    return episode.pen_axes(self._pen_mode, self._surface, target)
 
   def _update_target(self, t):
     """Samples the plan at t: the controller's input and the observed target."""
@@ -421,16 +380,17 @@ class WritingTask(composer.Task):
     self._pen_down = sample.pen_down
 
   def _make_observables(self):
+    # They read the bound MjData (the physics' own, see `_bind`): through the
+    # physics wrapper each read costs several times more, every step.
     items = dict(
-        joint_pos=lambda physics: physics.data.qpos[self._kinematics.qpos_index].copy(),
-        joint_vel=lambda physics: physics.data.qvel[self._kinematics.dof_index].copy(),
-        pen_tip_pos=lambda physics: physics.data.site_xpos[self._kinematics.site_id].copy(),
-        pen_target_pos=lambda physics: np.array(self._target_pos),
-        pen_target_vel=lambda physics: np.array(self._target_vel),
-        pen_target_axis=lambda physics: np.array(self._target_axis),
-        pen_down=lambda physics: np.array([float(self._pen_down)]),
-        progress=lambda physics: np.array(
-            [min(1.0, physics.data.time / self._plan.duration_s)]),
+        joint_pos=lambda _: self._data.qpos[self._kinematics.qpos_index].copy(),
+        joint_vel=lambda _: self._data.qvel[self._kinematics.dof_index].copy(),
+        pen_tip_pos=lambda _: self._data.site_xpos[self._kinematics.site_id].copy(),
+        pen_target_pos=lambda _: np.array(self._target_pos),
+        pen_target_vel=lambda _: np.array(self._target_vel),
+        pen_target_axis=lambda _: np.array(self._target_axis),
+        pen_down=lambda _: np.array([float(self._pen_down)]),
+        progress=lambda _: np.array([min(1.0, self._data.time / self._plan.duration_s)]),
     )
     observables = {}
     for name, function in items.items():

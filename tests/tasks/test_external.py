@@ -42,6 +42,9 @@ def test_the_builtin_policy_writes_what_the_builtin_mode_writes(task_name):
     assert report.distance_to_polylines(a, [b]).max() < 5e-4
     assert report.distance_to_polylines(b, [a]).max() < 5e-4
   assert figures["pen_down_line_error_max_mm"] < 1.0
+  # The same numbers reach the servos, so the same trajectory, bit for bit.
+  np.testing.assert_array_equal(external_env.task.tip_record()["tip"],
+                                builtin_env.task.tip_record()["tip"])
 
 
 def test_the_jacobian_transpose_baseline_writes_but_worse():
