@@ -13,6 +13,9 @@ from robowriter_dmc import glyphs as glyphs_lib
 # Glyph units are cap heights (see `Glyph`): lines are this far apart.
 _LINE_PITCH = 1.8
 _DEFAULT_MAX_HEIGHT_M = 0.06
+# The smallest cap height written: below it a pen's line (and the plan's
+# 0.5 mm sampling) blurs the letters, and a long text would plan for hours.
+MIN_HEIGHT_M = 0.005
 # Halvings of the search for the largest height of wrapped text: 1e-12 of it.
 _BISECTIONS = 40
 
@@ -247,6 +250,14 @@ def layout_text(text, area=None, height_m=None, max_height_m=_DEFAULT_MAX_HEIGHT
 
   if height_m is None:
     height_m = _largest_height(text, glyphs, space, wrap, width_m, room_m, max_height_m)
+    if height_m < MIN_HEIGHT_M:
+      raise ValueError(
+          f"the text ({len(text)} characters) fits the area only at a cap height of "
+          f"{1e3 * height_m:.2f} mm, below the smallest written, {1e3 * MIN_HEIGHT_M:.0f} mm; "
+          "write less" + ("" if wrap else ", or pass wrap=True to break its lines"))
+  elif height_m < MIN_HEIGHT_M:
+    raise ValueError(f"height_m={height_m} is below the smallest cap height written, "
+                     f"{MIN_HEIGHT_M} m")
   lines = _lines(text, glyphs, space, width_m / height_m if wrap else None)
   if not _fits(lines, height_m, width_m, room_m):
     widest, top, bottom = _block(lines)

@@ -27,7 +27,7 @@ _WRITE_HEIGHT_M = 0.10
 # The sphere: at least the arm's reach, so the area fits on it; at most a near-plane.
 _RADIUS_RANGE_M = (0.85, 100.0)
 _DAMPING_RANGE = (0.0, 1.0)
-_HEIGHT_RANGE_M = (0.0, 0.5)
+_HEIGHT_RANGE_M = (layout_lib.MIN_HEIGHT_M, 0.5)
 # dm_control.suite's tag for tasks that do not colour the scene by reward.
 _NO_REWARD_VIZ = "no_reward_visualization"
 # composer.Environment's keywords, and the suite's flat_observation. Not its
@@ -123,8 +123,7 @@ def _checked_settings(settings):
     checked["font"] = options.string("font", settings["font"],
                                      "a font name ('hershey:NAME' or 'grid')")
   if settings.get("height") is not None:
-    checked["height_m"] = options.real("height", settings["height"], *_HEIGHT_RANGE_M,
-                                       low_inclusive=False, unit="m")
+    checked["height_m"] = options.real("height", settings["height"], *_HEIGHT_RANGE_M, unit="m")
   if "wrap" in settings:
     checked["wrap"] = options.flag("wrap", settings["wrap"])
   if "damping" in settings:

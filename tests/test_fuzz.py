@@ -46,6 +46,7 @@ def _task_kwargs(draw):
     kwargs["text"] = draw(_TEXT)
   else:
     kwargs.update(name=draw(_TEXT), pinyin=draw(_TEXT), student_id=draw(_TEXT))
+  kwargs["controller"] = draw(_SETTINGS["controller"])  # both modes, every run
   keys = sorted(k for k in _SETTINGS if task.startswith("sphere") or k not in ("radius", "convex"))
   for key in draw(st.sets(st.sampled_from(keys), max_size=4)):
     junk = draw(st.integers(0, 3)) == 0
@@ -53,7 +54,7 @@ def _task_kwargs(draw):
   return task, kwargs
 
 
-@hypothesis.settings(max_examples=40, deadline=None, derandomize=True,
+@hypothesis.settings(max_examples=60, deadline=None, derandomize=True,
                      suppress_health_check=[hypothesis.HealthCheck.too_slow])
 @hypothesis.given(_task_kwargs(), st.lists(_ACTION, max_size=30))
 def test_any_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, actions):
@@ -62,7 +63,7 @@ def test_any_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, act
     env = robowriter_dmc.load(task, task_kwargs=kwargs)
   except ValueError as error:
     assert str(error)
-    hypothesis.event("refused at load: " + str(error)[:40])
+    hypothesis.event("refused at load")
     return
   hypothesis.event(f"episode: {task}, {env.task.controller}")
   timestep = env.reset()

@@ -60,6 +60,18 @@ _SHEET_BORDER_M = 0.02
 _SETTLE_S = 2.0
 
 
+def tracking_reward(distance_m):
+  """The reward for a tip `distance_m` from its target: 1 within 1 mm, then a Gaussian tail.
+
+  `rewards.tolerance(d, bounds=(0, 1 mm), margin=5 mm)` (its Gaussian, 0.1
+  at the margin), in plain floats: it runs every step.
+  """
+  excess = distance_m - _REWARD_BOUND_M
+  if excess <= 0.0:
+    return 1.0
+  return math.exp(-0.5 * (excess / _REWARD_MARGIN_M * _REWARD_SCALE)**2)
+
+
 class WritingTask(composer.Task):
   """Writes `text` on `surface` with a pen, from and back to the start pose.
 
@@ -214,10 +226,7 @@ class WritingTask(composer.Task):
     """1 within 1 mm of the target, a Gaussian tail beyond: 0.1 at 6 mm, 1e-4 at 15 mm."""
     tip = self._data.site_xpos[self._kinematics.site_id]
     (x, y, z), (tx, ty, tz) = tip.tolist(), self._target_pos.tolist()
-    excess = math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2) - _REWARD_BOUND_M
-    if excess <= 0.0:
-      return 1.0
-    return math.exp(-0.5 * (excess / _REWARD_MARGIN_M * _REWARD_SCALE)**2)
+    return tracking_reward(math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2))
 
   def should_terminate_episode(self, physics):
     return self._done
