@@ -19,6 +19,9 @@ from robowriter_dmc import report
 from robowriter_dmc import runner
 from robowriter_dmc import suite
 from robowriter_dmc.glyphs import hanzi
+from robowriter_dmc.grading import checks as checks_lib
+from robowriter_dmc.grading import joints
+from robowriter_dmc.grading import trajectory
 
 
 def _parse(argv):
@@ -138,21 +141,31 @@ def main(argv=None):
     export.save_image(render.render_task(env, camera, width, height), path)
     written.append(path)
   export.plot_paper(env.task, stem + "_paper.png")
+  joints.plot(env.task, stem + "_joints.png",
+              title=f"{args.task}: joint angles, speeds and accelerations")
+  trajectory.save(env.task, stem + "_trajectory.npz")
+  grading = checks_lib.summary(checks_lib.check_episode(env.task, args.task, run.terminated))
   export.save_json(dict(task=args.task, task_kwargs=_task_kwargs(args), policy=args.policy,
-                        **figures), stem + "_report.json")
-  written += [stem + "_paper.png", stem + "_report.json"]
+                        **figures, **grading), stem + "_report.json")
+  written += [stem + "_paper.png", stem + "_joints.png", stem + "_trajectory.npz",
+              stem + "_report.json"]
   print(f"{args.task}: wrote {', '.join(written)}")
   print(f"  simulated {figures['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
         f"{figures['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "
         f"{figures['pen_down_line_error_rms_mm']:.3f} mm RMS from the planned line")
   if run.fault:
     print(f"robowriter: the episode ended early: {run.fault}", file=sys.stderr)
-    return 1
-  if not run.terminated:
+  elif not run.terminated:
     print("robowriter: the episode hit its time limit before the arm was back and still",
           file=sys.stderr)
-    return 1
-  return 0
+  failed = [c for c in grading["checks"] if not c["passed"]]
+  for check in failed:
+    measured = ("" if check["limit"] is None else
+                f": measured {check['measured']:.4g} {check['unit']}, limit {check['limit']:g}")
+    print(f"robowriter: FAILED {check['name']} ({check['description']}){measured}",
+          file=sys.stderr)
+  print(f"  {len(grading['checks']) - len(failed)}/{len(grading['checks'])} checks passed")
+  return 0 if grading["passed"] else 1
 
 
 if __name__ == "__main__":

@@ -26,6 +26,9 @@ _CLOCK_S = 0.002
 # On a curve at its speed cap, the share of the acceleration limit still
 # allowed along the path.
 _MIN_TANGENTIAL = 0.2
+# The speed of a stretch between two stops (see `time_law`): 5 mm/s, far
+# slower than any planned speed, so it only ever applies to such stretches.
+_CRAWL_MPS = 0.005
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -155,13 +158,20 @@ def time_law(arc, speed, smoothing_s, clock_s=_CLOCK_S):
   # Constant acceleration between vertices: time at each vertex, then s(t)
   # exactly on the clock (s = s_i + v_i tau + a_i tau^2 / 2 within interval i).
   ds = np.diff(arc)
-  mean = np.maximum(speed[:-1] + speed[1:], 1e-9) / 2
+  start_speed = speed[:-1]
+  mean = (start_speed + speed[1:]) / 2
+  accel = (speed[1:]**2 - start_speed**2) / (2 * np.maximum(ds, 1e-15))
+  # A stretch between two stops (a tiny stroke between sharp corners) has no
+  # speed to take it at: it crawls, at a constant speed, instead of forever.
+  stalled = mean < _CRAWL_MPS
+  mean = np.where(stalled, _CRAWL_MPS, mean)
+  start_speed = np.where(stalled, _CRAWL_MPS, start_speed)
+  accel = np.where(stalled, 0.0, accel)
   vertex_time = np.concatenate([[0.0], np.cumsum(ds / mean)])
-  accel = (speed[1:]**2 - speed[:-1]**2) / (2 * np.maximum(ds, 1e-15))
   clock = np.arange(0.0, vertex_time[-1] + clock_s, clock_s)
   i = np.clip(np.searchsorted(vertex_time, clock, side="right") - 1, 0, len(ds) - 1)
   tau = np.minimum(clock - vertex_time[i], vertex_time[i + 1] - vertex_time[i])
-  s = np.minimum(arc[i] + speed[i] * tau + 0.5 * accel[i] * tau**2, arc[i + 1])
+  s = np.minimum(arc[i] + start_speed[i] * tau + 0.5 * accel[i] * tau**2, arc[i + 1])
   s[-1] = arc[-1]
   velocity = np.diff(s) / clock_s  # mean velocity over each tick
   width = max(1, int(round(smoothing_s / clock_s)))

@@ -23,6 +23,12 @@ def test_run_writes_the_picture_the_paper_and_the_report(tmp_path, capsys):
   assert figures["ink_polylines"] == figures["planned_strokes"] == 5
   assert figures["pen_down_surface_error_max_mm"] < 1.0
   assert figures["wall_time_s"] > 0
+  assert figures["passed"] and all(c["passed"] for c in figures["checks"])
+  trajectory = np.load(tmp_path / "plane_text_trajectory.npz")
+  assert set(trajectory.files) == {"t", "q", "dq", "tip", "target", "pen_down"}
+  assert trajectory["q"].shape == (len(trajectory["t"]), 6) and trajectory["pen_down"].any()
+  np.testing.assert_allclose(np.diff(trajectory["t"]), 0.002, atol=1e-9)
+  assert iio.imread(tmp_path / "plane_text_joints.png").std() > 5
   assert not list(tmp_path.glob(".partial-*"))
   assert "plane_text.png" in capsys.readouterr().out
 
@@ -81,12 +87,16 @@ def test_run_grades_a_students_policy_from_a_file(tmp_path, capsys):
   code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(out), "--quiet",
                    "--image-size", "160x120", "--cameras", "top_down",
                    "--policy", f"{student}:make_policy"])
-  assert code == 0, capsys.readouterr().err
+  err = capsys.readouterr().err
   figures = json.loads((out / "plane_text_report.json").read_text())
   assert figures["controller"] == "external" and figures["policy"].endswith(":make_policy")
   assert figures["task_kwargs"]["controller"] == "external" and figures["fault"] is None
   assert figures["ink_polylines"] >= figures["planned_strokes"] == 5
   assert 0.2 < figures["pen_down_line_error_rms_mm"] < 3.0  # the baseline's, not the built-in's
+  # It writes, but not within the brief's tracking: graded like any run, and failed.
+  failed = {c["name"] for c in figures["checks"] if not c["passed"]}
+  assert "tracking_max" in failed and "finished" not in failed and "start_pose" not in failed
+  assert code == 1 and not figures["passed"] and "FAILED tracking_max" in err
 
 
 def test_a_policy_that_does_not_import_is_a_message_and_no_files(tmp_path, capsys):

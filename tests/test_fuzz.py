@@ -54,7 +54,8 @@ def _task_kwargs(draw):
   return task, kwargs
 
 
-@hypothesis.settings(max_examples=60, deadline=None, derandomize=True,
+@hypothesis.seed(20261213)  # the same examples in every run: CI is repeatable
+@hypothesis.settings(max_examples=60, deadline=None, database=None,
                      suppress_health_check=[hypothesis.HealthCheck.too_slow])
 @hypothesis.given(_task_kwargs(), st.lists(_ACTION, max_size=30))
 def test_any_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, actions):

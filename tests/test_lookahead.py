@@ -108,3 +108,21 @@ def test_bad_parameters_are_refused():
     lookahead.BlendedTiming(pen_speed_mps=0.0)
   with pytest.raises(ValueError, match="travel_corner_m"):
     lookahead.BlendedTiming(travel_corner_m=-1.0)
+
+
+def test_a_stretch_between_two_stops_crawls_instead_of_taking_forever():
+  # Two adjacent zero speeds 0.2 mm apart: a tiny stroke between two sharp corners.
+  arc = np.array([0.0, 0.001, 0.0012, 0.0022])
+  speed = np.array([0.0, 0.0, 0.0, 0.0])
+  law = lookahead.time_law(arc, speed, smoothing_s=0.02)
+  assert law.duration_s < 1.0  # it was ds / 1e-9: days, and gigabytes of clock
+  assert law.at(law.duration_s)[0] == pytest.approx(arc[-1])
+
+
+def test_a_comma_at_the_smallest_height_plans_in_seconds():
+  from robowriter_dmc import layout as layout_lib  # pylint: disable=g-import-not-at-top
+  from robowriter_dmc import plan as plan_lib  # pylint: disable=g-import-not-at-top
+  from robowriter_dmc import surfaces  # pylint: disable=g-import-not-at-top
+  comma = layout_lib.layout_text(",", height_m=layout_lib.MIN_HEIGHT_M)
+  moves = plan_lib.plan_strokes(comma, surfaces.Plane(0.1), lookahead.BlendedTiming())
+  assert sum(m.duration_s for m in moves) < 5.0

@@ -33,10 +33,12 @@ class BuiltinController:
     pen_axis: function (3,) target -> (3,) unit pen axis wanted there.
     step_and_lead_s: (6,) the control step plus each servo's kv/kp, s.
     stiffness: (6,) each servo's kp, N m/rad.
+    step_s: the control step, s.
   """
 
-  def __init__(self, kinematics, ik, pen_axis, step_and_lead_s, stiffness):
+  def __init__(self, kinematics, ik, pen_axis, step_and_lead_s, stiffness, step_s):
     self._kinematics = kinematics
+    self._step_s = step_s
     self._ik = ik
     self._pen_axis = pen_axis
     self._step_and_lead_s = step_and_lead_s
@@ -52,14 +54,18 @@ class BuiltinController:
     kin = self._kinematics
     q = data.qpos[kin.qpos_index]
     if sample.joint_pos is not None:
-      # Joint space: close the error within the step, feed the velocity forward,
-      # and the acceleration too (the torque M qdd it takes, over the stiffness).
+      # Joint space: aim the servo at the plan now with its velocity and torque
+      # fed forward, kp ctrl = kp q* + kv dq* + M qdd* + c(q, dq), so the error
+      # it leaves is zero at any constant speed (and no step's lead to undo at
+      # the end of the move, which the overdamped servo would take 0.2 s over).
       torque = np.zeros(model.nv)
       accel = np.zeros(model.nv)
       accel[kin.dof_index] = sample.joint_acc
       mujoco.mj_mulM(model, data, torque, accel)
-      return (sample.joint_pos - q) / self._step_and_lead_s + sample.joint_vel + (
-          torque[kin.dof_index] / (self._stiffness * self._step_and_lead_s))
+      torque += data.qfrc_bias - data.qfrc_gravcomp  # c: the bias less the compensated gravity
+      lead_s = self._step_and_lead_s - self._step_s
+      ctrl = sample.joint_pos + lead_s * sample.joint_vel + torque[kin.dof_index] / self._stiffness
+      return (ctrl - q) / self._step_and_lead_s  # the velocity `servo_targets` turns into ctrl
     tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
     return self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
                                    tip_axis, jac_rot, self._pen_axis(sample.tip_pos))

@@ -339,7 +339,7 @@ class WritingTask(composer.Task):
     self._step_and_lead_s = CONTROL_TIMESTEP_S + self._arm.servo_velocity_lead_s(physics)
     self._controller = controller_lib.BuiltinController(
         self._kinematics, self._ik, self._pen_axis, self._step_and_lead_s,
-        self._arm.servo_stiffness(physics))
+        self._arm.servo_stiffness(physics), CONTROL_TIMESTEP_S)
     # The nib touches the surface by design: the tip's depth is checked instead.
     pen_body = [g for g in self._pen.mjcf_model.find_all("geom") if g.name != "nib"]
     arm = self._arm.mjcf_model.find_all("geom", exclude_attachments=True)

@@ -1,0 +1,52 @@
+"""The joint curves of a run: angles, speeds and accelerations against time, with the limits.
+
+The course brief's Figure 12, readable: one row each for the angles, the
+speeds (the UR5e's pi rad/s limit drawn) and the accelerations, the six
+joints in the same colours, the pen-down spans shaded.
+"""
+
+import os
+
+import matplotlib
+matplotlib.use("Agg")
+from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
+import numpy as np  # noqa: E402
+
+from robowriter_dmc import export  # noqa: E402
+from robowriter_dmc.entities import ur5e  # noqa: E402
+
+_SPEED_LIMIT_RADPS = np.pi
+
+
+def _spans(mask):
+  """(start, stop) index pairs of the runs where `mask` is True."""
+  edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+  return list(zip(edges[::2], edges[1::2]))
+
+
+def plot(task, path, title=None):
+  """Draws the joint curves of the task's recorded episode to `path` (PNG), whole or not at all."""
+  record = task.tip_record()
+  t, q, dq = record["time"], record["joint_pos"], record["joint_vel"]
+  accel = np.gradient(dq, t, axis=0) if len(t) > 1 else np.zeros_like(dq)
+  down = record["pen_down"] > 0.5
+  figure, axes = plt.subplots(3, 1, figsize=(10, 7.5), dpi=110, sharex=True)
+  rows = ((q, "angle (rad)"), (dq, "speed (rad/s)"), (accel, "acceleration (rad/s$^2$)"))
+  for ax, (values, label) in zip(axes, rows):
+    for start, stop in _spans(down):
+      ax.axvspan(t[start], t[stop - 1], color="0.92", lw=0)
+    for j, name in enumerate(ur5e.JOINT_NAMES):
+      ax.plot(t, values[:, j], lw=1.1, label=name)
+    ax.set_ylabel(label)
+    ax.grid(alpha=0.3)
+  for sign in (1, -1):
+    axes[1].axhline(sign * _SPEED_LIMIT_RADPS, color="C3", ls="--", lw=1)
+  axes[1].text(t[0] if len(t) else 0, _SPEED_LIMIT_RADPS, " UR5e limit, pi rad/s", color="C3",
+               va="bottom", fontsize=8)
+  axes[0].legend(ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.25))
+  axes[-1].set_xlabel("time (s); shaded: pen down")
+  figure.suptitle(title or "joint angles, speeds and accelerations", y=0.995)
+  figure.tight_layout()
+  with export.atomic_path(path) as temporary:
+    figure.savefig(temporary, format=os.path.splitext(path)[1][1:] or "png")
+  plt.close(figure)

@@ -1,0 +1,72 @@
+"""The brief's requirements as checks: they pass on the built-in run and fail when they should."""
+
+import functools
+
+import numpy as np
+import pytest
+
+import robowriter_dmc
+from robowriter_dmc import policies
+from robowriter_dmc import runner
+from robowriter_dmc.grading import checks as checks_lib
+
+
+@functools.lru_cache(maxsize=None)
+def _graded(task_name, **kwargs):
+  env = robowriter_dmc.load(task_name, task_kwargs=dict(kwargs))
+  run = runner.run_episode(env)
+  return env, {c.name: c for c in checks_lib.check_episode(env.task, task_name, run.terminated)}
+
+
+def test_the_built_in_run_passes_every_check():
+  env, checks = _graded("plane_name")
+  assert set(checks) == {"start_pose", "end_pose", "finished", "ink_inside_area",
+                         "pen_lifted_on_travel", "pen_on_surface", "time_limit_180s",
+                         "joint_speed", "tracking_rms", "tracking_max"}
+  assert all(c.passed for c in checks.values()), [c for c in checks.values() if not c.passed]
+  summary = checks_lib.summary(list(checks.values()))
+  assert summary["passed"] and all({"measured", "limit", "unit", "passed"} <= set(c)
+                                   for c in summary["checks"])
+  assert checks["time_limit_180s"].measured == pytest.approx(env.task.tip_record()["time"][-1])
+
+
+def test_the_180_s_limit_is_plane_names_only():
+  _, checks = _graded("plane_text", text="Hi")
+  assert "time_limit_180s" not in checks and all(c.passed for c in checks.values())
+
+
+def test_a_run_cut_off_by_its_time_limit_fails_finished_and_end_pose():
+  env = robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi"})
+  env._time_limit = 3.0  # pylint: disable=protected-access  # the pen is still writing then
+  run = runner.run_episode(env)
+  checks = {c.name: c for c in checks_lib.check_episode(env.task, "plane_text", run.terminated)}
+  assert not run.terminated
+  assert not checks["finished"].passed and not checks["end_pose"].passed
+  assert checks["start_pose"].passed
+
+
+def test_a_policy_that_drags_the_pen_fails_pen_lifted_on_travel():
+  env = robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi", "controller": "external"})
+  builtin = policies.builtin(env)
+
+  def dragging(timestep):
+    # Follow the plan, but on every pen-up travel stay down on the paper.
+    sample = env.task.plan_sample
+    if sample.tip_pos is not None and not sample.pen_down and env.physics.time() > 2.0:
+      flat = sample.tip_pos.copy()
+      flat[2] = env.task.surface.project(flat[:2])[0, 2]
+      _, jac, _, _ = env.task.kinematics.at(timestep.observation["joint_pos"])
+      error = flat - timestep.observation["pen_tip_pos"]
+      return np.linalg.pinv(jac) @ (50.0 * error + timestep.observation["pen_target_vel"])
+    return builtin(timestep)
+  run = runner.run_episode(env, dragging)
+  checks = {c.name: c for c in checks_lib.check_episode(env.task, "plane_text", run.terminated)}
+  assert checks["pen_lifted_on_travel"].measured > 5.0  # mm of ink dragged across
+  assert not checks["pen_lifted_on_travel"].passed
+
+
+def test_an_episode_with_no_steps_is_a_value_error():
+  env = robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi"})
+  env.reset()
+  with pytest.raises(ValueError, match="no steps"):
+    checks_lib.check_episode(env.task)
