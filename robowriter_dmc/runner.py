@@ -1,8 +1,8 @@
 """Running a writing episode to its end: the built-in controller fast, or any policy.
 
 With the built-in controller and zero actions nobody reads the observations,
-and building them each step costs about as much as the physics and the
-controller together. Exporting, grading and benchmarks need only what the
+and building them (with the reward and composer's own bookkeeping) makes a
+step about 1.5 times as long (bench/env_step.py). Exporting, grading and benchmarks need only what the
 task records of the pen tip, so `run_episode` then calls what
 `composer.Environment.step` calls of the task and the physics, in the same
 order, and skips the rest. The trajectory is the same, step for step
@@ -12,7 +12,6 @@ itself, since the policy reads the observations.
 
 import dataclasses
 import time
-
 from typing import Optional
 
 import mujoco

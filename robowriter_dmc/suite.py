@@ -70,7 +70,13 @@ def _checked_environment_kwargs(environment_kwargs):
   if unknown:
     raise ValueError(f"unknown environment_kwargs {unknown}; the environment takes "
                      f"{list(_ENVIRONMENT_KWARGS)} (time_limit and random are task_kwargs)")
-  return dict(environment_kwargs)
+  checked = dict(environment_kwargs)
+  for key, value in checked.items():
+    if key == "max_reset_attempts":
+      checked[key] = int(options.real(key, value, 1, 100))
+    elif key != "delayed_observation_padding":  # composer checks its enum itself
+      checked[key] = options.flag(key, value)
+  return checked
 
 
 def _sphere(radius, convex):

@@ -121,6 +121,8 @@ _BAD_KWARGS = [
     ("plane_text", {"environment_kwargs": {"bogus": 1}}, ["bogus", "flat_observation"]),
     ("plane_text", {"environment_kwargs": {"time_limit": 3}}, ["time_limit", "task_kwargs"]),
     ("plane_text", {"environment_kwargs": [1]}, ["environment_kwargs", "[1]", "dict"]),
+    ("plane_text", {"environment_kwargs": {"flat_observation": "yes"}},
+     ["flat_observation", "'yes'", "True or False"]),
     ("plane_text", {"controller": "mine"}, ["controller", "'mine'", "'external'"]),
     ("plane_text", {"timing": None}, ["timing", "None", "'minjerk'"]),
     ("plane_text", {"pen": 1}, ["pen", "1", "'normal'"]),
