@@ -21,6 +21,7 @@ from robowriter_dmc import suite
 from robowriter_dmc.glyphs import hanzi
 from robowriter_dmc.grading import checks as checks_lib
 from robowriter_dmc.grading import joints
+from robowriter_dmc.grading import page
 from robowriter_dmc.grading import trajectory
 
 
@@ -51,6 +52,8 @@ def _parse(argv):
   run.add_argument("--cameras", default="top_down,overview",
                    help="comma-separated cameras to take pictures with (default: top_down,overview)")
   run.add_argument("--image-size", default="1280x960", help="pictures' WIDTHxHEIGHT in pixels")
+  run.add_argument("--video-size", default="640x480",
+                   help="the video's WIDTHxHEIGHT in pixels (default 640x480)")
   run.add_argument("--video", action="store_true",
                    help="also write a video of the run (TASK.mp4, the first camera)")
   run.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
@@ -66,6 +69,18 @@ def _task_kwargs(args):
               height=args.height, wrap=args.wrap or None,
               controller="external" if args.policy else None)
   return {k: v for k, v in keys.items() if v is not None}
+
+
+def _size(flag, text):
+  """(width, height) from "WIDTHxHEIGHT", or a ValueError that names the flag."""
+  try:
+    width, height = (int(n) for n in text.lower().split("x"))
+  except ValueError:
+    width = height = 0
+  if not (16 <= width <= 4096 and 16 <= height <= 4096):
+    raise ValueError(f"{flag} takes WIDTHxHEIGHT in pixels (16 to 4096), e.g. 640x480, "
+                     f"got {text!r}")
+  return width, height
 
 
 def _run_with_video(env, policy, path, camera, width, height, fps, speed, progress):
@@ -108,10 +123,10 @@ def main(argv=None):
     return _fonts(args.action)
   cameras = [c.strip() for c in args.cameras.split(",") if c.strip()]
   try:
-    width, height = (int(n) for n in args.image_size.lower().split("x"))
-  except ValueError:
-    print(f"robowriter: --image-size takes WIDTHxHEIGHT, e.g. 1280x960, got {args.image_size!r}",
-          file=sys.stderr)
+    width, height = _size("--image-size", args.image_size)
+    video_size = _size("--video-size", args.video_size)
+  except ValueError as error:
+    print(f"robowriter: {error}", file=sys.stderr)
     return 2
   try:
     if not (args.fps > 0 and args.speed > 0):
@@ -130,7 +145,7 @@ def main(argv=None):
   stem = os.path.join(args.out, args.task)
   written = []
   if args.video:
-    run = _run_with_video(env, policy, stem + ".mp4", cameras[0], width, height, args.fps,
+    run = _run_with_video(env, policy, stem + ".mp4", cameras[0], *video_size, args.fps,
                           args.speed, progress=not args.quiet)
     written.append(stem + ".mp4")
   else:
@@ -145,10 +160,16 @@ def main(argv=None):
               title=f"{args.task}: joint angles, speeds and accelerations")
   trajectory.save(env.task, stem + "_trajectory.npz")
   grading = checks_lib.summary(checks_lib.check_episode(env.task, args.task, run.terminated))
-  export.save_json(dict(task=args.task, task_kwargs=_task_kwargs(args), policy=args.policy,
-                        **figures, **grading), stem + "_report.json")
+  report_dict = dict(task=args.task, task_kwargs=_task_kwargs(args), policy=args.policy,
+                     **figures, **grading)
+  export.save_json(report_dict, stem + "_report.json")
+  name = args.task
+  page.write(stem + ".html", args.task, report_dict,
+             dict(picture=name + ".png", paper=name + "_paper.png", joints=name + "_joints.png",
+                  report=name + "_report.json", trajectory=name + "_trajectory.npz",
+                  **({"video": name + ".mp4"} if args.video else {})))
   written += [stem + "_paper.png", stem + "_joints.png", stem + "_trajectory.npz",
-              stem + "_report.json"]
+              stem + "_report.json", stem + ".html"]
   print(f"{args.task}: wrote {', '.join(written)}")
   print(f"  simulated {figures['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
         f"{figures['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "

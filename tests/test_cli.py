@@ -1,5 +1,6 @@
 """The command line, on real files in a temporary folder."""
 
+import html.parser
 import json
 
 import imageio.v3 as iio
@@ -125,3 +126,39 @@ def test_a_policy_that_breaks_the_pen_fails_the_run(tmp_path, capsys):
   assert "ended early" in capsys.readouterr().err
   figures = json.loads((out / "plane_text_report.json").read_text())
   assert figures["fault"].startswith(("pen_through_surface", "arm_hit_surface"))
+
+
+class _Links(html.parser.HTMLParser):
+  """The files a page refers to, and its table rows."""
+
+  def __init__(self):
+    super().__init__()
+    self.links, self.rows, self.tags = [], [], set()
+
+  def handle_starttag(self, tag, attrs):
+    self.tags.add(tag)
+    attrs = dict(attrs)
+    self.links += [attrs[k] for k in ("src", "href") if k in attrs]
+    if tag == "tr" and "class" in attrs:
+      self.rows.append(attrs["class"])
+
+
+def test_the_page_shows_the_run_and_links_only_files_that_are_there(tmp_path):
+  code = cli.main(["run", "plane_text", "--text", "Hi", "--out", str(tmp_path), "--quiet",
+                   "--image-size", "160x120", "--video", "--video-size", "160x128", "--fps", "5",
+                   "--speed", "4", "--cameras", "top_down"])
+  assert code == 0
+  page = _Links()
+  page.feed((tmp_path / "plane_text.html").read_text(encoding="utf-8"))
+  report = json.loads((tmp_path / "plane_text_report.json").read_text())
+  assert {"plane_text.mp4", "plane_text.png", "plane_text_paper.png", "plane_text_joints.png",
+          "plane_text_report.json", "plane_text_trajectory.npz"} == set(page.links)
+  assert all((tmp_path / link).exists() for link in page.links)  # relative, beside it
+  assert "video" in page.tags and "script" not in page.tags  # offline: nothing to fetch
+  assert page.rows == ["pass" if c["passed"] else "fail" for c in report["checks"]]
+  assert iio.imread(tmp_path / "plane_text.mp4", index=0).shape == (128, 160, 3)
+
+
+def test_a_bad_video_size_is_a_message(tmp_path, capsys):
+  assert cli.main(["run", "plane_text", "--video-size", "big", "--out", str(tmp_path)]) == 2
+  assert "--video-size" in capsys.readouterr().err and not list(tmp_path.iterdir())
