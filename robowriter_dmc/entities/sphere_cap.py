@@ -5,11 +5,11 @@ cap over the writing area, a shell `thickness_m` thick on the far side of the
 written face.
 """
 
-from dm_control import composer
 from dm_control import mjcf
 import numpy as np
 
 from robowriter_dmc import assets
+from robowriter_dmc.entities import surface_prop
 
 # Vertices along x and y: at 1.3 m radius a 25 mm grid sags 60 um between
 # vertices, far below what a picture shows.
@@ -42,7 +42,7 @@ def cap_mesh(surface, bounds, thickness_m, grid=_GRID):
   return vertices, np.concatenate([top_faces, bottom_faces, side_faces])
 
 
-class SphereCap(composer.Entity):
+class SphereCap(surface_prop.SurfaceProp):
   """A visual spherical cap over the writing area."""
 
   def _build(self, surface, bounds, thickness_m=0.004, name="sphere_cap"):
@@ -54,17 +54,3 @@ class SphereCap(composer.Entity):
                                      face=faces.ravel())
     self._mjcf_root.find("body", "sphere_cap").add(
         "geom", name="cap", type="mesh", mesh=mesh, material="surface")
-
-  @property
-  def material_bounds(self):
-    """(x_min, y_min, x_max, y_max) of the cap, metres."""
-    return self._material_bounds
-
-  @property
-  def thickness_m(self):
-    """The shell's thickness under the written face, metres."""
-    return self._thickness_m
-
-  @property
-  def mjcf_model(self):
-    return self._mjcf_root

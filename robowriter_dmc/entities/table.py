@@ -1,16 +1,16 @@
 """A desk with a sheet of paper, from `xml/table.xml`, the paper's top at the writing height."""
 
-from dm_control import composer
 from dm_control import mjcf
 
 from robowriter_dmc import assets
+from robowriter_dmc.entities import surface_prop
 
 
 # The desk top reaches this far beyond the paper on every side.
 _DESK_BORDER_M = 0.06
 
 
-class Table(composer.Entity):
+class Table(surface_prop.SurfaceProp):
   """A desk with a sheet of paper whose top face is the plane z = `height_m`.
 
   Args:
@@ -33,17 +33,3 @@ class Table(composer.Entity):
     b = _DESK_BORDER_M
     self._material_bounds = (x_min - b, y_min - b, x_max + b, y_max + b)
     self._thickness_m = 2 * (top.size[2] + paper.size[2])
-
-  @property
-  def material_bounds(self):
-    """(x_min, y_min, x_max, y_max) of the desk top, metres."""
-    return self._material_bounds
-
-  @property
-  def thickness_m(self):
-    """The desk top's thickness, paper included, metres."""
-    return self._thickness_m
-
-  @property
-  def mjcf_model(self):
-    return self._mjcf_root

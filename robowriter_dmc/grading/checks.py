@@ -139,11 +139,8 @@ def _longest_drag(task, record):
   and up: only the sideways part of a pen-up inked run counts.
   """
   tip = record["tip"]
-  x_min, y_min, x_max, y_max = task.sheet_bounds
-  inked = ((np.abs(record["surface_distance"]) <= ink_lib.CONTACT_M) &
-           (tip[:, 0] >= x_min) & (tip[:, 0] <= x_max) &
-           (tip[:, 1] >= y_min) & (tip[:, 1] <= y_max))
-  dragging = inked & (record["pen_down"] < 0.5)
+  dragging = (ink_lib.inked(tip, record["surface_distance"], task.sheet_bounds) &
+              (record["pen_down"] < 0.5))
   edges = np.flatnonzero(np.diff(np.concatenate([[0], dragging.astype(int), [0]])))
   longest = 0.0
   for start, stop in zip(edges[::2], edges[1::2]):

@@ -53,6 +53,15 @@ class TipRecorder:
             for k, v in self._data.items()}
 
 
+def inked(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
+  """(N,) whether each tip sample left ink: within `contact_m` of the surface, over the sheet."""
+  tip = np.asarray(tip)
+  x_min, y_min, x_max, y_max = sheet_bounds
+  return ((np.abs(np.asarray(surface_distance)) <= contact_m) &
+          (tip[:, 0] >= x_min) & (tip[:, 0] <= x_max) &
+          (tip[:, 1] >= y_min) & (tip[:, 1] <= y_max))
+
+
 def ink_polylines(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
   """Splits a tip trace into the runs that touched the sheet.
 
@@ -68,9 +77,6 @@ def ink_polylines(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
     A list of (M, 3) arrays, M >= 1, one per continuous inked run.
   """
   tip = np.asarray(tip)
-  x_min, y_min, x_max, y_max = sheet_bounds
-  touching = ((np.abs(np.asarray(surface_distance)) <= contact_m) &
-              (tip[:, 0] >= x_min) & (tip[:, 0] <= x_max) &
-              (tip[:, 1] >= y_min) & (tip[:, 1] <= y_max))
+  touching = inked(tip, surface_distance, sheet_bounds, contact_m)
   edges = np.flatnonzero(np.diff(np.concatenate([[0], touching.astype(int), [0]])))
   return [tip[start:stop] for start, stop in zip(edges[::2], edges[1::2])]
