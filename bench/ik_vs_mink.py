@@ -366,7 +366,7 @@ def main():
   machine["load_average_end"] = os.getloadavg()[0]
   print(f"\nload average {machine['load_average_end']:.2f} at the end")
   if args.json:
-    from robowriter_dmc import export  # pylint: disable=g-import-not-at-top
+    from robowriter_dmc.grading import export  # pylint: disable=g-import-not-at-top
     export.save_json(dict(machine=machine, versions=versions, dt_s=_DT_S, setups=setups,
                           rows=all_rows), args.json)
 

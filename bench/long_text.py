@@ -23,8 +23,8 @@ if hasattr(os, "sched_setaffinity"):
 import psutil
 
 import robowriter_dmc
-from robowriter_dmc import report
 from robowriter_dmc import runner
+from robowriter_dmc.grading import report
 
 _WORDS = ("the quick brown fox jumps over the lazy dog while a robot arm writes every letter "
           "of it with a pen on paper and on a sphere ").split()

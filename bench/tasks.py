@@ -18,7 +18,7 @@ if hasattr(os, "sched_setaffinity"):
 # pylint: disable=g-import-not-at-top,wrong-import-position
 import robowriter_dmc
 from robowriter_dmc import runner
-from robowriter_dmc import report
+from robowriter_dmc.grading import report
 
 _CASES = (("plane_name", {}), ("plane_text", {}), ("sphere_name", {}), ("sphere_text", {}),
           ("sphere_text", {"convex": True}))
@@ -52,7 +52,7 @@ def main():
   for row in rows:
     print(f"| {row['case']} | " + " | ".join(f.format(row[k]) for k, _, f in _COLUMNS) + " |")
   if args.json:
-    from robowriter_dmc import export  # pylint: disable=g-import-not-at-top
+    from robowriter_dmc.grading import export  # pylint: disable=g-import-not-at-top
     export.save_json(rows, args.json)
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 import robowriter_dmc
 from robowriter_dmc import policies
-from robowriter_dmc import report
+from robowriter_dmc.grading import report
 
 
 def main():

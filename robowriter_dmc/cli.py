@@ -11,17 +11,17 @@ import argparse
 import os
 import sys
 
-from robowriter_dmc import export
 from robowriter_dmc import glyphs
 from robowriter_dmc import policies
 from robowriter_dmc import render
-from robowriter_dmc import report
 from robowriter_dmc import runner
 from robowriter_dmc import suite
 from robowriter_dmc.glyphs import hanzi
 from robowriter_dmc.grading import checks as checks_lib
+from robowriter_dmc.grading import export
 from robowriter_dmc.grading import joints
 from robowriter_dmc.grading import page
+from robowriter_dmc.grading import report
 from robowriter_dmc.grading import trajectory
 
 

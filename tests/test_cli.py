@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from robowriter_dmc import cli
-from robowriter_dmc import export
+from robowriter_dmc.grading import export
 
 
 def test_run_writes_the_picture_the_paper_and_the_report(tmp_path, capsys):

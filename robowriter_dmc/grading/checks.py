@@ -22,8 +22,8 @@ from typing import Optional
 
 import numpy as np
 
-from robowriter_dmc import report
 from robowriter_dmc.entities import ur5e
+from robowriter_dmc.grading import report
 from robowriter_dmc.tasks import ink as ink_lib
 
 _START_POSE_RAD = 0.01

@@ -12,8 +12,8 @@ matplotlib.use("Agg")
 from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
 import numpy as np  # noqa: E402
 
-from robowriter_dmc import export  # noqa: E402
 from robowriter_dmc.entities import ur5e  # noqa: E402
+from robowriter_dmc.grading import export  # noqa: E402
 
 _SPEED_LIMIT_RADPS = np.pi
 

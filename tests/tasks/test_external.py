@@ -7,8 +7,8 @@ import pytest
 
 import robowriter_dmc
 from robowriter_dmc import policies
-from robowriter_dmc import report
 from robowriter_dmc import runner
+from robowriter_dmc.grading import report
 
 _JOINTS = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
 

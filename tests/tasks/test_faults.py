@@ -9,8 +9,8 @@ import pytest
 import robowriter_dmc
 from robowriter_dmc import ik
 from robowriter_dmc import policies
-from robowriter_dmc import report
 from robowriter_dmc import runner
+from robowriter_dmc.grading import report
 from robowriter_dmc.tasks import faults
 
 

@@ -7,9 +7,9 @@ import pytest
 
 import robowriter_dmc
 from robowriter_dmc import plan as plan_lib
-from robowriter_dmc import report
 from robowriter_dmc import surfaces
 from robowriter_dmc.entities import ur5e
+from robowriter_dmc.grading import report
 
 _CASES = {
     "plane_name": ("plane_name", {}),

@@ -10,7 +10,7 @@ import robowriter_dmc
 from robowriter_dmc import geometry
 from robowriter_dmc import glyphs
 from robowriter_dmc import layout
-from robowriter_dmc import ocr
+from robowriter_dmc.grading import ocr
 
 pytestmark = pytest.mark.skipif(not ocr.available(), reason="needs tesseract (make setup)")
 
