@@ -8,21 +8,13 @@
 """
 
 import argparse
-import os
 import sys
 
 from robowriter_dmc import glyphs
 from robowriter_dmc import policies
-from robowriter_dmc import render
-from robowriter_dmc import runner
 from robowriter_dmc import suite
 from robowriter_dmc.glyphs import hanzi
-from robowriter_dmc.grading import checks as checks_lib
-from robowriter_dmc.grading import export
-from robowriter_dmc.grading import joints
-from robowriter_dmc.grading import page
-from robowriter_dmc.grading import report
-from robowriter_dmc.grading import trajectory
+from robowriter_dmc.grading import bundle
 
 
 def _parse(argv):
@@ -83,23 +75,6 @@ def _size(flag, text):
   return width, height
 
 
-def _run_with_video(env, policy, path, camera, width, height, fps, speed, progress):
-  """Runs the episode, taking a frame (with the ink so far) every 1/fps of playback."""
-  stride = max(1, int(round(speed / (fps * env.control_timestep()))))
-  renderers = []  # made at the first frame: the reset builds the episode's physics
-  with export.VideoWriter(path, fps) as video:
-    def frame(env_):
-      if not renderers:
-        renderers.append(render.Renderer(env_.physics, camera, width, height, fast=True))
-      ink = render.ink_segments(env_.task.ink_polylines(), env_.task.surface)
-      video.append(renderers[0].render(ink))
-    try:
-      return runner.run_episode(env, policy, progress=progress, every_step=frame, stride=stride)
-    finally:
-      for renderer in renderers:
-        renderer.close()
-
-
 def _fonts(action):
   if action == "list":
     print("\n".join(glyphs.font_names()))
@@ -121,72 +96,46 @@ def main(argv=None):
     return 0
   if args.command == "fonts":
     return _fonts(args.action)
+  return _run(args)
+
+
+def _run(args):
   cameras = [c.strip() for c in args.cameras.split(",") if c.strip()]
   try:
-    width, height = _size("--image-size", args.image_size)
+    image_size = _size("--image-size", args.image_size)
     video_size = _size("--video-size", args.video_size)
-  except ValueError as error:
-    print(f"robowriter: {error}", file=sys.stderr)
-    return 2
-  try:
     if not (args.fps > 0 and args.speed > 0):
       raise ValueError(f"--fps and --speed must be positive, got {args.fps} and {args.speed}")
     make_policy = policies.load_policy(args.policy) if args.policy else None
     env = suite.load(args.task, task_kwargs=_task_kwargs(args))
-    model = env.physics.model
-    known = [model.id2name(i, "camera") for i in range(model.ncam)]
-    unknown = [c for c in cameras if c not in known]
-    if unknown or not cameras:
-      raise ValueError(f"unknown camera(s) {unknown}; the cameras are {', '.join(known)}")
+    bundle.check_cameras(env, cameras)
     policy = make_policy(env) if make_policy else None
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
-  stem = os.path.join(args.out, args.task)
-  written = []
-  if args.video:
-    run = _run_with_video(env, policy, stem + ".mp4", cameras[0], *video_size, args.fps,
-                          args.speed, progress=not args.quiet)
-    written.append(stem + ".mp4")
-  else:
-    run = runner.run_episode(env, policy, progress=not args.quiet)
-  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
-  for number, camera in enumerate(cameras):
-    path = f"{stem}.png" if number == 0 else f"{stem}_{camera}.png"
-    export.save_image(render.render_task(env, camera, width, height), path)
-    written.append(path)
-  export.plot_paper(env.task, stem + "_paper.png")
-  joints.plot(env.task, stem + "_joints.png",
-              title=f"{args.task}: joint angles, speeds and accelerations")
-  trajectory.save(env.task, stem + "_trajectory.npz")
-  grading = checks_lib.summary(checks_lib.check_episode(env.task, args.task, run.terminated))
-  report_dict = dict(task=args.task, task_kwargs=_task_kwargs(args), policy=args.policy,
-                     **figures, **grading)
-  export.save_json(report_dict, stem + "_report.json")
-  name = args.task
-  page.write(stem + ".html", args.task, report_dict,
-             dict(picture=name + ".png", paper=name + "_paper.png", joints=name + "_joints.png",
-                  report=name + "_report.json", trajectory=name + "_trajectory.npz",
-                  **({"video": name + ".mp4"} if args.video else {})))
-  written += [stem + "_paper.png", stem + "_joints.png", stem + "_trajectory.npz",
-              stem + "_report.json", stem + ".html"]
-  print(f"{args.task}: wrote {', '.join(written)}")
-  print(f"  simulated {figures['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
-        f"{figures['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "
-        f"{figures['pen_down_line_error_rms_mm']:.3f} mm RMS from the planned line")
+  result = bundle.write(env, args.task, args.out, policy,
+                        report_extra=dict(task_kwargs=_task_kwargs(args), policy=args.policy),
+                        cameras=cameras, image_size=image_size, video=args.video,
+                        video_size=video_size, fps=args.fps, speed=args.speed,
+                        progress=not args.quiet)
+  report, run = result.report, result.run
+  print(f"{args.task}: wrote {', '.join(result.files)}")
+  print(f"  simulated {report['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
+        f"{report['pen_down_surface_error_max_mm']:.3f} mm max off the surface, "
+        f"{report['pen_down_line_error_rms_mm']:.3f} mm RMS from the planned line")
   if run.fault:
     print(f"robowriter: the episode ended early: {run.fault}", file=sys.stderr)
   elif not run.terminated:
     print("robowriter: the episode hit its time limit before the arm was back and still",
           file=sys.stderr)
-  failed = [c for c in grading["checks"] if not c["passed"]]
+  failed = [c for c in report["checks"] if not c["passed"]]
   for check in failed:
     measured = ("" if check["limit"] is None else
                 f": measured {check['measured']:.4g} {check['unit']}, limit {check['limit']:g}")
     print(f"robowriter: FAILED {check['name']} ({check['description']}){measured}",
           file=sys.stderr)
-  print(f"  {len(grading['checks']) - len(failed)}/{len(grading['checks'])} checks passed")
-  return 0 if grading["passed"] else 1
+  print(f"  {len(report['checks']) - len(failed)}/{len(report['checks'])} checks passed")
+  return 0 if report["passed"] else 1
 
 
 if __name__ == "__main__":

@@ -248,3 +248,67 @@ def smooth(points, sigma, step):
   padded = np.concatenate([head, points, tail])
   return np.stack([np.convolve(padded[:, k], kernel, mode="valid") for k in range(points.shape[1])],
                   axis=1)
+
+
+def _distance_to_segment(points, start, end):
+  """(N,) distances of `points` to the segment from `start` to `end`."""
+  along = end - start
+  length_sq = along @ along
+  fraction = np.zeros(len(points)) if length_sq == 0 else np.clip(
+      (points - start) @ along / length_sq, 0.0, 1.0)
+  return np.linalg.norm(points - start - fraction[:, None] * along, axis=1)
+
+
+class PolylineSimplifier:
+  """Simplifies a polyline as its points arrive, keeping every point within a tolerance.
+
+  A streaming line simplification: the current vertex (the anchor) reaches as
+  far along the points as a straight segment can while every point passed
+  stays within `tolerance` of it (point-to-segment distance, so a path that
+  turns back on itself keeps its turn); then the last point that fitted
+  becomes a vertex. Vertices, once made, never move, so a caller can draw
+  them once and only add to the drawing.
+
+  Args:
+    tolerance: largest distance of a point from the simplified line, in the
+      points' units.
+  """
+
+  def __init__(self, tolerance):
+    if not tolerance > 0:
+      raise ValueError(f"tolerance must be positive, got {tolerance}")
+    self.tolerance = tolerance
+    self.vertices = []  # fixed vertices; the last one is the anchor
+    self._passed = []  # points since the anchor, the newest last
+
+  def add(self, point):
+    """Adds the next point of the polyline."""
+    point = np.asarray(point, dtype=float)
+    if not self.vertices:
+      self.vertices.append(point)
+      return
+    if self._passed:
+      passed = np.array(self._passed)
+      if _distance_to_segment(passed, self.vertices[-1], point).max() > self.tolerance:
+        self.vertices.append(passed[-1])
+        self._passed = []
+    self._passed.append(point)
+
+  def open_end(self):
+    """The newest point, where the last (still growing) segment ends; None if none yet."""
+    if self._passed:
+      return self._passed[-1]
+    return self.vertices[-1] if self.vertices else None
+
+  def finished(self):
+    """(M, D) the simplified polyline: the fixed vertices and the newest point."""
+    end = self._passed[-1:]
+    return np.array(self.vertices + end)
+
+
+def simplify(points, tolerance):
+  """(M, D) `points` with the vertices a straight line can skip within `tolerance` removed."""
+  simplifier = PolylineSimplifier(tolerance)
+  for point in points:
+    simplifier.add(point)
+  return simplifier.finished()

@@ -114,3 +114,39 @@ def test_smoothing_keeps_the_ends_and_makes_a_corner_round():
   assert 0.0002 < np.linalg.norm(smoothed - [0.01, 0.0], axis=1).min() < 0.002
   line = geometry.resample(np.array([[0.0, 0.0], [0.05, 0.0]]), 0.0005)
   np.testing.assert_allclose(geometry.smooth(line, 0.001, 0.0005), line, atol=1e-12)
+
+
+def _distance_to_polyline(points, polyline):
+  """(N,) distance of each point to the nearest segment of `polyline`."""
+  best = np.full(len(points), np.inf)
+  for start, end in zip(polyline[:-1], polyline[1:]):
+    best = np.minimum(best, geometry._distance_to_segment(points, start, end))  # pylint: disable=protected-access
+  return best
+
+
+@given(hnp.arrays(np.float64, st.tuples(st.integers(2, 60), st.just(3)),
+                  elements=st.floats(-0.01, 0.01, allow_nan=False, width=64)),
+       st.floats(1e-5, 2e-3))
+def test_simplified_line_stays_within_the_tolerance_of_every_point(steps, tolerance):
+  points = np.cumsum(steps, axis=0)  # a random walk, with turn-backs
+  simple = geometry.simplify(points, tolerance)
+  np.testing.assert_array_equal(simple[[0, -1]], points[[0, -1]])
+  assert len(simple) <= len(points)
+  assert _distance_to_polyline(points, simple).max() <= tolerance * (1 + 1e-9) + 1e-15
+
+
+def test_simplifying_a_dense_straight_line_leaves_its_ends():
+  points = np.linspace([0.0, 0.0, 0.0], [0.05, 0.02, 0.0], 500)
+  np.testing.assert_allclose(geometry.simplify(points, 1e-4), points[[0, -1]])
+
+
+def test_simplifying_keeps_a_turn_back_and_a_corner():
+  out_and_back = np.concatenate([np.linspace([0, 0], [1, 0], 50), np.linspace([1, 0], [0.2, 0], 40)])
+  assert len(geometry.simplify(out_and_back, 1e-3)) == 3
+  corner = np.concatenate([np.linspace([0, 0], [1, 0], 50), np.linspace([1, 0], [1, 1], 50)])
+  np.testing.assert_allclose(geometry.simplify(corner, 1e-3), [[0, 0], [1, 0], [1, 1]])
+
+
+def test_simplifier_refuses_a_tolerance_that_is_not_positive():
+  with pytest.raises(ValueError, match="tolerance"):
+    geometry.PolylineSimplifier(0.0)

@@ -47,6 +47,14 @@ class TipRecorder:
   def __len__(self):
     return self._size
 
+  def since(self, start, *fields):
+    """Views (no copy) of the named fields' rows from `start` on; width-1 fields flattened.
+
+    Valid until the next `append`: for reading the newest samples cheaply.
+    """
+    return tuple(self._data[k][start:self._size, 0] if self._WIDTHS[k] == 1
+                 else self._data[k][start:self._size] for k in fields)
+
   def arrays(self):
     """A dict of the recorded fields, each (steps, width); width-1 fields flattened."""
     return {k: (v[:self._size, 0] if self._WIDTHS[k] == 1 else v[:self._size]).copy()

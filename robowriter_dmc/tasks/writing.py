@@ -326,6 +326,16 @@ class WritingTask(composer.Task):
     record = self._recorder.arrays()
     return ink_lib.ink_polylines(record["tip"], record["surface_distance"], self._sheet_bounds)
 
+  def inked_since(self, step):
+    """The tip and whether it inked, for the steps from `step` on.
+
+    Returns:
+      tip: (K, 3) positions, m, a view valid until the next step.
+      inked: (K,) bool, as in `ink_polylines`.
+    """
+    tip, distance = self._recorder.since(step, "tip", "surface_distance")
+    return tip, ink_lib.inked(tip, distance, self._sheet_bounds)
+
   def plan_polylines(self):
     """The planned pen-down polylines, (N, 3) arrays in the world frame."""
     return self._plan.pen_down_polylines()
