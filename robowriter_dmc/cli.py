@@ -3,18 +3,22 @@
     robowriter tasks
     robowriter run sphere_text --text "Hello" --out out/
     robowriter run plane_text --policy my_controller.py:make_policy
+    robowriter batch class.csv --out graded/ --jobs 2
     robowriter fonts fetch
     robowriter fonts list
 """
 
 import argparse
+import signal
 import sys
 
 from robowriter_dmc import glyphs
 from robowriter_dmc import policies
 from robowriter_dmc import suite
 from robowriter_dmc.glyphs import hanzi
+from robowriter_dmc.grading import batch as batch_lib
 from robowriter_dmc.grading import bundle
+from robowriter_dmc.grading import roster as roster_lib
 
 
 def _parse(argv):
@@ -52,6 +56,18 @@ def _parse(argv):
   run.add_argument("--speed", type=float, default=1.0,
                    help="video playback speed: 2 plays twice as fast as it happened (default 1)")
   run.add_argument("--quiet", action="store_true", help="no progress bar")
+  batch = commands.add_parser("batch", help="run a class's roster: a bundle per row, "
+                              "DIR/summary.csv and the gallery DIR/index.html")
+  batch.add_argument("roster", help="CSV with a header: id,task and any of "
+                     f"{','.join(roster_lib.COLUMNS[2:])}")
+  batch.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
+  batch.add_argument("--jobs", type=int, default=1, help="rows at once on this machine (default 1)")
+  batch.add_argument("--row-timeout", type=float, default=batch_lib.DEFAULT_ROW_TIMEOUT_S,
+                     metavar="SECONDS", help="wall-clock limit of a row (default 600)")
+  batch.add_argument("--no-video", action="store_true", help="no videos (faster)")
+  batch.add_argument("--dask", metavar="ADDRESS",
+                     help="run the rows on this Dask scheduler (e.g. tcp://10.0.0.5:8786)")
+  batch.add_argument("--quiet", action="store_true", help="no progress bar")
   return parser.parse_args(argv)
 
 
@@ -96,7 +112,29 @@ def main(argv=None):
     return 0
   if args.command == "fonts":
     return _fonts(args.action)
+  if args.command == "batch":
+    return _batch(args)
   return _run(args)
+
+
+def _batch(args):
+  # A batch stopped with SIGTERM stops its rows too and leaves whole files only.
+  signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
+  try:
+    rows = roster_lib.read(args.roster)
+    results = batch_lib.run(rows, args.out, jobs=args.jobs, row_timeout_s=args.row_timeout,
+                            video=not args.no_video, dask_address=args.dask, quiet=args.quiet)
+  except ValueError as error:
+    print(f"robowriter: {error}", file=sys.stderr)
+    return 2
+  counts = {s: sum(r["status"] == s for r in results) for s in ("passed", "failed", "error")}
+  for result in results:
+    if result["status"] != "passed":
+      print(f"robowriter: {result['id'] or '(no id)'}: {result['status']}"
+            + (f": {result['error']}" if result["error"] else ""), file=sys.stderr)
+  print(f"{len(results)} rows: {counts['passed']} passed, {counts['failed']} failed, "
+        f"{counts['error']} errors; see {args.out}/summary.csv and {args.out}/index.html")
+  return 0 if counts["passed"] == len(results) else 1
 
 
 def _run(args):

@@ -1,0 +1,277 @@
+"""A class at once: every roster row run into its own bundle, then a summary and a gallery.
+
+Each row is `robowriter run` in a process of its own, so a student's policy
+that hangs (past `row_timeout_s`) or kills its process fails its row only.
+A row runs into a hidden `DIR/.partial-ID-*` folder that is renamed to
+`DIR/ID` when the run is over, with `row.json` (the row's result) inside: a
+folder named after an id is always whole. Run the batch again after an
+interruption and it keeps the finished rows whose roster row is unchanged,
+clears what was half-written and runs the rest. `DIR/summary.csv` and
+`DIR/index.html` are rewritten after every row.
+
+With a Dask address the rows run on the cluster's workers instead (each
+needs robowriter_dmc installed); their bundles come back to this machine.
+"""
+
+import concurrent.futures
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import psutil
+import tqdm
+
+from robowriter_dmc.grading import export
+from robowriter_dmc.grading import gallery
+from robowriter_dmc.grading import roster as roster_lib
+from robowriter_dmc.grading import summary as summary_lib
+
+DEFAULT_ROW_TIMEOUT_S = 600.0
+ROW_FILE = "row.json"
+_PARTIAL = ".partial-"
+
+
+def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=True,
+        dask_address=None, quiet=False):
+  """Runs the rows and writes DIR/ID bundles, DIR/summary.csv and DIR/index.html.
+
+  Args:
+    rows: `roster.Row`s (from `roster.read`).
+    out_dir: DIR.
+    jobs: rows run at once on this machine (ignored with `dask_address`).
+    row_timeout_s: wall-clock seconds a row may take before it is stopped.
+    video: write each run's video (the gallery links it).
+    dask_address: a Dask scheduler's address, to run the rows there.
+    quiet: no progress bar (there is none when stderr is not a terminal).
+
+  Returns:
+    The result dict of every row, in roster order (see `summary`).
+  """
+  if not (isinstance(jobs, int) and jobs >= 1):
+    raise ValueError(f"jobs must be a whole number >= 1, got {jobs!r}")
+  if not row_timeout_s > 0:
+    raise ValueError(f"the row timeout must be positive seconds, got {row_timeout_s!r}")
+  runner = _DaskRows(dask_address) if dask_address else _LocalRows(jobs)
+  os.makedirs(out_dir, exist_ok=True)
+  _remove_partial(out_dir)  # what an interrupted batch left half-written
+  results = {row.line: _error_result(row, row.error) if row.error else _kept_result(row, out_dir)
+             for row in rows}
+  to_run = [row for row in rows if results[row.line] is None]
+  progress = tqdm.tqdm(total=len(rows), initial=len(rows) - len(to_run), unit="row",
+                       disable=quiet or not sys.stderr.isatty())
+
+  def publish():
+    ordered = [results[row.line] for row in rows if results[row.line] is not None]
+    summary_lib.write_csv(os.path.join(out_dir, "summary.csv"), ordered)
+    gallery.write(os.path.join(out_dir, "index.html"), ordered,
+                  title=f"Class gallery: {os.path.basename(os.path.abspath(out_dir))}")
+
+  publish()
+  try:
+    for row, outcome in runner.run(to_run, out_dir, row_timeout_s, video):
+      results[row.line] = _publish_row(row, outcome, out_dir)
+      progress.update()
+      publish()
+  finally:
+    runner.close()
+    progress.close()
+    _remove_partial(out_dir)
+  return [results[row.line] for row in rows]
+
+
+def _remove_partial(out_dir):
+  for name in os.listdir(out_dir):
+    if name.startswith(_PARTIAL):
+      shutil.rmtree(os.path.join(out_dir, name), ignore_errors=True)
+
+
+def _kept_result(row, out_dir):
+  """The row's earlier result if it finished with the same spec, else None."""
+  if row.error:
+    return None
+  try:
+    with open(os.path.join(out_dir, row.id, ROW_FILE), encoding="utf-8") as f:
+      kept = json.load(f)
+  except (OSError, ValueError):
+    return None
+  finished = kept.get("status") in ("passed", "failed") and kept.get("spec") == row.spec()
+  return kept if finished else None
+
+
+def _error_result(row, error, wall_s=None):
+  return dict(id=row.id, task=row.task, text=row.text, policy=row.policy, status="error",
+              passed=False, error=error, wall_s=wall_s, checks=[], files={}, report={},
+              spec=row.spec())
+
+
+def _publish_row(row, outcome, out_dir):
+  """Moves a finished row's folder into place as DIR/ID and returns its result."""
+  work_dir = outcome["work_dir"]
+  report = outcome.get("report")
+  if report is None:
+    result = _error_result(row, outcome["error"], wall_s=outcome["wall_s"])
+  else:
+    status = "passed" if report.get("passed") else "failed"
+    names = os.listdir(work_dir)
+    files = {role: f"{row.id}/{name}" for role, name in
+             (("picture", f"{row.task}.png"), ("paper", f"{row.task}_paper.png"),
+              ("page", f"{row.task}.html"), ("video", f"{row.task}.mp4"),
+              ("report", f"{row.task}_report.json")) if name in names}
+    result = dict(id=row.id, task=row.task, text=row.text, policy=row.policy, status=status,
+                  passed=status == "passed", error=outcome["error"], wall_s=outcome["wall_s"],
+                  checks=report.get("checks", []), files=files, report=report, spec=row.spec())
+  export.save_json(result, os.path.join(work_dir, ROW_FILE))
+  umask = os.umask(0)
+  os.umask(umask)
+  os.chmod(work_dir, 0o777 & ~umask)  # mkdtemp makes it private
+  final = os.path.join(out_dir, row.id)
+  if os.path.exists(final):
+    shutil.rmtree(final)
+  os.rename(work_dir, final)
+  return result
+
+
+def run_row(row, work_dir, row_timeout_s, video):
+  """Runs one row's `robowriter run` into `work_dir` in a process of its own.
+
+  Returns:
+    A dict: `work_dir`; `report` (the run's report dict) if the run
+    finished, else None; `error` (a one-line reason, or None); `wall_s`.
+  """
+  command = [sys.executable, "-m", "robowriter_dmc.cli", "run", row.task, "--out", work_dir,
+             "--quiet", *row.run_arguments(), *(["--video"] if video else [])]
+  environment = dict(os.environ)
+  environment.setdefault("MUJOCO_GL", "egl")
+  environment.setdefault("PYOPENGL_PLATFORM", environment["MUJOCO_GL"])
+  started = time.monotonic()
+  process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, env=environment)
+  _RUNNING.add(process)
+  try:
+    _, stderr = process.communicate(timeout=row_timeout_s)
+    timed_out = False
+  except subprocess.TimeoutExpired:
+    _kill_tree(process)
+    _, stderr = process.communicate()
+    timed_out = True
+  finally:
+    _RUNNING.discard(process)
+  wall_s = round(time.monotonic() - started, 2)
+  outcome = dict(work_dir=work_dir, report=None, error=None, wall_s=wall_s)
+  report_path = os.path.join(work_dir, f"{row.task}_report.json")
+  if timed_out:
+    outcome["error"] = f"stopped after {row_timeout_s:g} s without a result (the row timeout)"
+  elif process.returncode < 0:
+    number = -process.returncode
+    outcome["error"] = f"the run's process was killed by {signal.Signals(number).name}"
+  elif process.returncode in (0, 1) and os.path.exists(report_path):
+    with open(report_path, encoding="utf-8") as f:
+      outcome["report"] = json.load(f)
+    outcome["error"] = _problem(outcome["report"])
+  else:
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    reason = next((l for l in reversed(lines) if l.startswith("robowriter: ")), None)
+    outcome["error"] = (reason[len("robowriter: "):] if reason else
+                        f"the run failed (exit {process.returncode}): "
+                        f"{lines[-1] if lines else 'no message'}")
+  return outcome
+
+
+def _problem(report):
+  if report.get("fault"):
+    return f"the episode ended early: {report['fault']}"
+  if report.get("terminated") is False:
+    return "the episode hit its time limit before the arm was back and still"
+  return None
+
+
+_RUNNING = set()  # the row processes under way, stopped if the batch is
+
+
+def _kill_tree(process):
+  """Kills a row's process and what it started (ffmpeg)."""
+  try:
+    victims = psutil.Process(process.pid).children(recursive=True)
+  except psutil.NoSuchProcess:
+    victims = []
+  for victim in [process] + victims:
+    try:
+      victim.kill()
+    except (psutil.NoSuchProcess, ProcessLookupError):
+      pass
+
+
+class _LocalRows:
+  """Runs rows on this machine, `jobs` at a time."""
+
+  def __init__(self, jobs):
+    self._pool = concurrent.futures.ThreadPoolExecutor(jobs)
+
+  def run(self, rows, out_dir, row_timeout_s, video):
+    def run_here(row):
+      work_dir = tempfile.mkdtemp(prefix=f"{_PARTIAL}{row.id}-", dir=out_dir)
+      return run_row(row, work_dir, row_timeout_s, video)
+
+    futures = {self._pool.submit(run_here, row): row for row in rows}
+    for future in concurrent.futures.as_completed(futures):
+      yield futures[future], future.result()
+
+  def close(self):
+    self._pool.shutdown(wait=False, cancel_futures=True)
+    for process in list(_RUNNING):
+      _kill_tree(process)
+
+
+def run_row_remotely(row, row_timeout_s, video):
+  """`run_row` on a Dask worker: runs into the worker's temporary folder, returns the files."""
+  with tempfile.TemporaryDirectory(prefix="robowriter-row-") as work_dir:
+    outcome = run_row(row, work_dir, row_timeout_s, video)
+    files = {}
+    for name in os.listdir(work_dir):
+      with open(os.path.join(work_dir, name), "rb") as f:
+        files[name] = f.read()
+  return dict(outcome, files=files)
+
+
+class _DaskRows:
+  """Runs rows on a Dask cluster's workers; their files are written here."""
+
+  def __init__(self, address):
+    try:
+      import distributed  # pylint: disable=g-import-not-at-top
+    except ImportError as error:
+      raise ValueError("--dask needs the dask and distributed packages "
+                       "(pip install 'robowriter_dmc[cluster]')") from error
+    self._distributed = distributed
+    try:
+      self._client = distributed.Client(address, timeout=10)
+    except (OSError, TimeoutError, ValueError) as error:
+      raise ValueError(f"cannot reach the Dask scheduler at {address!r}: {error}") from error
+    self._lock = threading.Lock()
+
+  def run(self, rows, out_dir, row_timeout_s, video):
+    futures = {self._client.submit(run_row_remotely, row, row_timeout_s, video, pure=False,
+                                   key=f"robowriter-row-{row.line}-{row.id}"): row
+               for row in rows}
+    for future in self._distributed.as_completed(futures):
+      row = futures[future]
+      try:
+        outcome = future.result()
+      except Exception as error:  # pylint: disable=broad-except
+        # A worker lost with its row is that row's failure, not the batch's.
+        outcome = dict(report=None, error=f"the Dask worker failed: {error}", wall_s=None,
+                       files={})
+      work_dir = tempfile.mkdtemp(prefix=f"{_PARTIAL}{row.id}-", dir=out_dir)
+      for name, data in outcome.pop("files").items():
+        with open(os.path.join(work_dir, os.path.basename(name)), "wb") as f:
+          f.write(data)
+      yield row, dict(outcome, work_dir=work_dir)
+
+  def close(self):
+    self._client.close()

@@ -1,0 +1,147 @@
+"""A class's roster: one CSV row per run, read into checked rows.
+
+The header names the columns: `id` and `task` always, then any of the
+task's options (`text`, `name`, `pinyin`, `student_id`, `radius`, `convex`,
+`timing`, `font`, `height`, `wrap`) and `policy` (MODULE:FUNCTION, or
+FILE.py:FUNCTION with FILE relative to the roster's folder). An empty cell
+keeps the task's default. A header the batch does not know is an error for
+the whole roster; a bad cell makes only its row bad: the row keeps its error
+and the other rows still run.
+"""
+
+import csv
+import dataclasses
+import os
+import re
+
+from robowriter_dmc import suite
+
+REQUIRED_COLUMNS = ("id", "task")
+OPTION_COLUMNS = ("text", "name", "pinyin", "student_id", "radius", "convex", "timing", "font",
+                  "height", "wrap")
+COLUMNS = REQUIRED_COLUMNS + OPTION_COLUMNS + ("policy",)
+_NUMBER_COLUMNS = ("radius", "height")
+_FLAG_COLUMNS = {"convex": "--convex", "wrap": "--wrap"}
+_TRUE, _FALSE = ("1", "true", "yes", "y"), ("0", "false", "no", "n")
+# An id names a folder: letters (any script), digits, "_", "-" and "." inside.
+_PLAIN_ID = re.compile(r"^\w[\w.-]{0,99}$")
+
+
+@dataclasses.dataclass(frozen=True)
+class Row:
+  """One roster row.
+
+  Attributes:
+    line: its line in the CSV file (the header is line 1).
+    id: the run's id, its folder's name.
+    task: a task name.
+    options: the non-empty option cells, by column.
+    policy: "MODULE:FUNCTION" (a file path made absolute), or None.
+    error: why the row cannot run, or None.
+  """
+  line: int
+  id: str
+  task: str
+  options: dict
+  policy: str = None
+  error: str = None
+
+  @property
+  def text(self):
+    """What the run writes, as the roster gives it ("" for a task's default)."""
+    return self.options.get("text") or self.options.get("name") or ""
+
+  def run_arguments(self):
+    """The `robowriter run` arguments after TASK for this row's options and policy."""
+    arguments = []
+    for column, value in self.options.items():
+      if column in _FLAG_COLUMNS:
+        if value.lower() in _TRUE:
+          arguments.append(_FLAG_COLUMNS[column])
+      else:
+        arguments += [f"--{column.replace('_', '-')}", value]
+    if self.policy:
+      arguments += ["--policy", self.policy]
+    return arguments
+
+  def spec(self):
+    """What decides the run's result: a finished run with the same spec is not redone."""
+    return dict(task=self.task, options=dict(sorted(self.options.items())), policy=self.policy)
+
+
+def read(path):
+  """The roster's rows, each checked.
+
+  Args:
+    path: the CSV file (UTF-8, a header row first).
+
+  Returns:
+    A list of `Row`, one per non-blank line, in file order.
+
+  Raises:
+    ValueError: the file is missing, empty, or its header lacks a required
+      column or names one the batch does not know.
+  """
+  if not os.path.isfile(path):
+    raise ValueError(f"no roster file at {path!r}")
+  with open(path, newline="", encoding="utf-8-sig") as f:
+    reader = csv.DictReader(f, skipinitialspace=True)
+    header = [name.strip() for name in (reader.fieldnames or [])]
+    missing = [c for c in REQUIRED_COLUMNS if c not in header]
+    unknown = [c for c in header if c not in COLUMNS]
+    if missing or unknown:
+      raise ValueError(
+          f"roster {path!r}: header {','.join(header) or '(empty)'} "
+          + (f"lacks {', '.join(missing)}" if missing else f"has unknown column(s) {unknown}")
+          + f"; the columns are {', '.join(REQUIRED_COLUMNS)} and any of "
+          f"{', '.join(COLUMNS[len(REQUIRED_COLUMNS):])}")
+    reader.fieldnames = header
+    rows, seen = [], {}
+    for record in reader:
+      cells = {k: (v or "").strip() for k, v in record.items() if k is not None}
+      if not any(cells.values()):
+        continue
+      extra = record.get(None)
+      row = _row(reader.line_num, cells, os.path.dirname(os.path.abspath(path)),
+                 "has more cells than the header" if extra else None)
+      if row.error is None and row.id in seen:
+        row = dataclasses.replace(row, error=f"id {row.id!r} repeats line {seen[row.id]}'s")
+      seen.setdefault(row.id, row.line)
+      rows.append(row)
+  return rows
+
+
+def check_id(run_id):
+  """None if `run_id` is a plain folder name, else what is wrong with it."""
+  if not run_id:
+    return "the id is empty"
+  if run_id in (".", "..") or not _PLAIN_ID.match(run_id):
+    return (f"id {run_id!r} is not a plain name (letters, digits, '_', '-' and '.' inside, "
+            "at most 100)")
+  return None
+
+
+def _row(line, cells, roster_folder, error):
+  run_id, task = cells.get("id", ""), cells.get("task", "")
+  options = {c: cells[c] for c in OPTION_COLUMNS if cells.get(c)}
+  policy = cells.get("policy") or None
+  error = error or check_id(run_id)
+  if error is None and task not in suite.ALL_TASKS:
+    error = f"unknown task {task!r}; the tasks are {', '.join(suite.ALL_TASKS)}"
+  for column in _NUMBER_COLUMNS:
+    if error is None and column in options:
+      try:
+        float(options[column])
+      except ValueError:
+        error = f"{column} must be a number, got {options[column]!r}"
+  for column in _FLAG_COLUMNS:
+    value = options.get(column, "").lower()
+    if error is None and value and value not in _TRUE + _FALSE:
+      error = f"{column} must be one of {'/'.join(_TRUE + _FALSE)}, got {options[column]!r}"
+  if policy and error is None:
+    module, _, function = policy.rpartition(":")
+    if not module or not function:
+      error = f"policy must be MODULE:FUNCTION or FILE.py:FUNCTION, got {policy!r}"
+    elif module.endswith(".py"):
+      policy = f"{os.path.join(roster_folder, module)}:{function}"
+  return Row(line, run_id, task, options, policy, error)

@@ -1,0 +1,50 @@
+"""The class's results as one table: DIR/summary.csv, a row per roster row.
+
+Columns: the row's id, task, text, policy, status (passed, failed or error),
+passed, error and wall_s; then, for every check any row has, its verdict
+(`CHECK`: pass or fail) and measured value (`CHECK_measured`); then every
+number of the runs' reports (figures such as `pen_down_line_error_rms_mm`).
+A cell is empty where a row has no such value (an error row has no checks).
+"""
+
+import csv
+
+from robowriter_dmc.grading import export
+
+_FIRST = ("id", "task", "text", "policy", "status", "passed", "error", "wall_s")
+
+
+def table(results):
+  """(columns, rows of cells) for `results`, the batch's row results."""
+  checks, figures = {}, {}
+  for result in results:
+    for check in result.get("checks", []):
+      checks.setdefault(check["name"], None)
+    for key, value in result.get("report", {}).items():
+      if isinstance(value, (int, float)) and not isinstance(value, bool) and key not in _FIRST:
+        figures.setdefault(key, None)
+  columns = list(_FIRST)
+  for name in checks:
+    columns += [name, f"{name}_measured"]
+  columns += list(figures)
+  cells = []
+  for result in results:
+    row = {key: result.get(key) for key in _FIRST}
+    row["passed"] = "yes" if result.get("passed") else "no"
+    for check in result.get("checks", []):
+      row[check["name"]] = "pass" if check["passed"] else "fail"
+      row[f"{check['name']}_measured"] = check.get("measured")
+    for key in figures:
+      row.setdefault(key, result.get("report", {}).get(key))
+    cells.append(["" if row.get(c) is None else row[c] for c in columns])
+  return columns, cells
+
+
+def write_csv(path, results):
+  """Writes `table(results)` to `path` as UTF-8 CSV, whole or not at all."""
+  columns, cells = table(results)
+  with export.atomic_path(path) as temporary:
+    with open(temporary, "w", newline="", encoding="utf-8") as f:
+      writer = csv.writer(f)
+      writer.writerow(columns)
+      writer.writerows(cells)

@@ -1,0 +1,185 @@
+"""A class at once: bad rows isolated, hung and dying policies stopped, a killed batch resumed."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import imageio.v2 as iio2
+import psutil
+import pytest
+
+from robowriter_dmc import cli
+from robowriter_dmc.grading import batch
+
+_BUNDLE = {"plane_text.png", "plane_text_overview.png", "plane_text_paper.png",
+           "plane_text_joints.png", "plane_text_trajectory.npz", "plane_text_report.json",
+           "plane_text.html", batch.ROW_FILE}
+
+_POLICIES = {
+    "still.py": "import numpy as np\n\ndef make(env):\n"
+                "  return lambda timestep: np.zeros(env.action_spec().shape)\n",
+    "hang.py": "import time\n\ndef make(env):\n  def policy(timestep):\n"
+               "    time.sleep(3600)\n  return policy\n",
+    "die.py": "import os, signal\n\ndef make(env):\n  os.kill(os.getpid(), signal.SIGKILL)\n",
+}
+
+
+def _roster(tmp_path, lines, header="id,task,text,policy"):
+  for name, source in _POLICIES.items():
+    (tmp_path / name).write_text(source)
+  path = tmp_path / "class.csv"
+  path.write_text("\n".join([header] + lines) + "\n", encoding="utf-8")
+  return str(path)
+
+
+def _summary(out):
+  with open(out / "summary.csv", newline="", encoding="utf-8") as f:
+    return {row["id"] + ":" + row["text"]: row for row in csv.DictReader(f)}
+
+
+def _row_processes(out):
+  """Row processes still running that write into `out`."""
+  found = []
+  for process in psutil.process_iter(["cmdline"]):
+    command = " ".join(process.info["cmdline"] or [])
+    if "robowriter_dmc.cli run" in command and str(out) in command:
+      found.append(process)
+  return found
+
+
+def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
+  out = tmp_path / "graded"
+  roster = _roster(tmp_path, [
+      "good,plane_text,Hi,",
+      "still,plane_text,Hi,still.py:make",
+      "hangs,plane_text,Hi,hang.py:make",
+      "dies,plane_text,Hi,die.py:make",
+      "../escape,plane_text,Hi,",
+      "good,plane_text,again,",
+      "typo,plane_txt,Hi,",
+      "snowman,plane_text,\u2603,",
+      "noimport,plane_text,Hi,missing.py:make",
+  ])
+  before = set(os.listdir(tmp_path))
+  code = cli.main(["batch", roster, "--out", str(out), "--jobs", "2", "--no-video",
+                   "--row-timeout", "40", "--quiet"])
+  assert code == 1
+  summary = _summary(out)
+  status = {key: row["status"] for key, row in summary.items()}
+  assert status == {"good:Hi": "passed", "still:Hi": "failed", "hangs:Hi": "error",
+                    "dies:Hi": "error", "../escape:Hi": "error", "good:again": "error",
+                    "typo:Hi": "error", "snowman:\u2603": "error", "noimport:Hi": "error"}
+  errors = {key: row["error"] for key, row in summary.items()}
+  assert "row timeout" in errors["hangs:Hi"] and "SIGKILL" in errors["dies:Hi"]
+  assert "not a plain name" in errors["../escape:Hi"] and "repeats" in errors["good:again"]
+  assert "unknown task" in errors["typo:Hi"] and "no glyph" in errors["snowman:\u2603"]
+  assert "does not import" in errors["noimport:Hi"]
+  assert summary["still:Hi"]["passed"] == "no" and summary["still:Hi"]["finished"] == "pass"
+  assert summary["still:Hi"]["tracking_rms"] == "fail"
+  assert float(summary["good:Hi"]["pen_down_line_error_rms_mm"]) < 0.3
+  # Nothing outside DIR, nothing half-written inside it, no row process left running.
+  assert set(os.listdir(tmp_path)) == before | {"graded"}
+  assert not [n for n in os.listdir(out) if n.startswith(".")]
+  assert set(os.listdir(out / "good")) == _BUNDLE
+  assert set(os.listdir(out / "still")) == _BUNDLE
+  assert "escape" not in " ".join(os.listdir(out)) and not _row_processes(out)
+  gallery = (out / "index.html").read_text(encoding="utf-8")
+  assert gallery.count("<article class='card ") == 9 and "good/plane_text_paper.png" in gallery
+  assert "9 rows: 1 passed, 1 failed, 7 errors" in capsys.readouterr().out
+
+
+def _start_batch(roster, out, *flags):
+  return subprocess.Popen([sys.executable, "-m", "robowriter_dmc.cli", "batch", roster,
+                           "--out", str(out), "--quiet", "--no-video", *flags],
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                          start_new_session=True)
+
+
+def _wait_for(predicate, timeout_s=240):
+  deadline = time.monotonic() + timeout_s
+  while not predicate():
+    assert time.monotonic() < deadline, "timed out"
+    time.sleep(0.2)
+
+
+def test_a_killed_batch_resumes_keeping_finished_rows_and_redoing_changed_ones(tmp_path):
+  out = tmp_path / "graded"
+  lines = ["a,plane_text,Hi,", "b,plane_text,Ho,", "c,plane_text,Ha,"]
+  roster = _roster(tmp_path, lines)
+  process = _start_batch(roster, out)
+  _wait_for(lambda: (out / "a" / batch.ROW_FILE).exists())
+  os.killpg(process.pid, signal.SIGKILL)  # the batch and the row under way
+  process.wait()
+  for name in os.listdir(out):  # a folder named after an id is whole
+    if not name.startswith(".") and (out / name).is_dir():
+      assert set(os.listdir(out / name)) == _BUNDLE
+  done_a = (out / "a" / batch.ROW_FILE).stat().st_mtime_ns
+  assert cli.main(["batch", roster, "--out", str(out), "--quiet", "--no-video"]) == 0
+  assert (out / "a" / batch.ROW_FILE).stat().st_mtime_ns == done_a  # kept, not redone
+  assert {k: r["status"] for k, r in _summary(out).items()} == {
+      "a:Hi": "passed", "b:Ho": "passed", "c:Ha": "passed"}
+  assert not [n for n in os.listdir(out) if n.startswith(".")]
+  done_b = (out / "b" / batch.ROW_FILE).stat().st_mtime_ns
+  # A changed row is redone, the others kept.
+  _roster(tmp_path, lines[:2] + ["c,plane_text,He,"])
+  assert cli.main(["batch", roster, "--out", str(out), "--quiet", "--no-video"]) == 0
+  assert (out / "b" / batch.ROW_FILE).stat().st_mtime_ns == done_b
+  assert json.loads((out / "c" / batch.ROW_FILE).read_text())["text"] == "He"
+
+
+def test_a_stopped_batch_stops_its_rows_and_leaves_whole_files_only(tmp_path):
+  out = tmp_path / "graded"
+  process = _start_batch(_roster(tmp_path, ["a,plane_text,Hi,"]), out)
+  _wait_for(lambda: _row_processes(out))
+  process.send_signal(signal.SIGTERM)
+  assert process.wait(timeout=60) == 128 + signal.SIGTERM
+  _wait_for(lambda: not _row_processes(out), timeout_s=10)
+  assert not [n for n in os.listdir(out) if n.startswith(".partial")]
+  assert sorted(os.listdir(out)) == ["index.html", "summary.csv"]
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--jobs", "0"], "jobs must be a whole number >= 1"),
+    (["--row-timeout", "-1"], "row timeout must be positive"),
+])
+def test_bad_batch_flags_are_refused(tmp_path, capsys, flags, message):
+  roster = _roster(tmp_path, ["a,plane_text,Hi,"])
+  assert cli.main(["batch", roster, "--out", str(tmp_path / "o"), *flags]) == 2
+  assert message in capsys.readouterr().err
+  assert not (tmp_path / "o").exists()
+
+
+def test_a_roster_that_cannot_be_read_is_refused(tmp_path, capsys):
+  assert cli.main(["batch", str(tmp_path / "none.csv"), "--out", str(tmp_path / "o")]) == 2
+  assert "no roster file" in capsys.readouterr().err
+
+
+def test_rows_run_on_a_dask_cluster_give_the_same_bundles(tmp_path):
+  distributed = pytest.importorskip("distributed")
+  out = tmp_path / "graded"
+  roster = _roster(tmp_path, ["good,plane_text,Hi,", "snowman,plane_text,\u2603,"])
+  with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                dashboard_address=None) as cluster:
+    assert cli.main(["batch", roster, "--out", str(out), "--quiet",
+                     "--dask", cluster.scheduler_address]) == 1
+  summary = _summary(out)
+  assert summary["good:Hi"]["status"] == "passed"
+  assert "no glyph" in summary["snowman:\u2603"]["error"]
+  assert set(os.listdir(out / "good")) == _BUNDLE | {"plane_text.mp4"}
+  frames = iio2.get_reader(out / "good" / "plane_text.mp4").count_frames()
+  report = json.loads((out / "good" / "plane_text_report.json").read_text())
+  stride = round(1 / (30 * 0.002))  # control steps a frame at 30 fps
+  assert abs(frames - report["simulated_time_s"] / (stride * 0.002)) <= 1
+  assert "good/plane_text.mp4" in (out / "index.html").read_text(encoding="utf-8")
+
+
+def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path, capsys):
+  pytest.importorskip("distributed")
+  roster = _roster(tmp_path, ["a,plane_text,Hi,"])
+  assert cli.main(["batch", roster, "--out", str(tmp_path / "o"), "--quiet",
+                   "--dask", "tcp://127.0.0.1:9"]) == 2
+  assert "cannot reach the Dask scheduler" in capsys.readouterr().err
