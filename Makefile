@@ -41,6 +41,7 @@ bench: setup
 	$(BIN)/python bench/env_step.py
 	$(BIN)/python examples/jacobian_transpose_policy.py
 	$(BIN)/python bench/long_text.py
+	$(BIN)/python bench/export.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

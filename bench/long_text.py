@@ -25,17 +25,7 @@ import psutil
 import robowriter_dmc
 from robowriter_dmc import runner
 from robowriter_dmc.grading import report
-
-_WORDS = ("the quick brown fox jumps over the lazy dog while a robot arm writes every letter "
-          "of it with a pen on paper and on a sphere ").split()
-
-
-def text_of(length):
-  """Words, wrapped by the task, `length` characters long."""
-  words, text = iter(_WORDS * 100), ""
-  while len(text) < length:
-    text = (text + " " + next(words)).strip()
-  return text[:length].rstrip() + "." if len(text) > length else text
+from texts import text_of
 
 
 def _resident_mb():

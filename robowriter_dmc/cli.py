@@ -4,6 +4,7 @@
     robowriter run sphere_text --text "Hello" --out out/
     robowriter run plane_text --policy my_controller.py:make_policy
     robowriter batch class.csv --out graded/ --jobs 2
+    robowriter view plane_text --text "Hi"
     robowriter fonts fetch
     robowriter fonts list
 """
@@ -15,9 +16,11 @@ import sys
 from robowriter_dmc import glyphs
 from robowriter_dmc import policies
 from robowriter_dmc import suite
+from robowriter_dmc import viewer
 from robowriter_dmc.glyphs import hanzi
 from robowriter_dmc.grading import batch as batch_lib
 from robowriter_dmc.grading import bundle
+from robowriter_dmc.grading import gallery
 from robowriter_dmc.grading import roster as roster_lib
 
 
@@ -68,6 +71,8 @@ def _parse(argv):
   batch.add_argument("--dask", metavar="ADDRESS",
                      help="run the rows on this Dask scheduler (e.g. tcp://10.0.0.5:8786)")
   batch.add_argument("--quiet", action="store_true", help="no progress bar")
+  view = commands.add_parser("view", help="watch a task being written, live, in a window")
+  viewer.add_arguments(view)
   return parser.parse_args(argv)
 
 
@@ -114,6 +119,8 @@ def main(argv=None):
     return _fonts(args.action)
   if args.command == "batch":
     return _batch(args)
+  if args.command == "view":
+    return viewer.main(args)
   return _run(args)
 
 
@@ -127,14 +134,12 @@ def _batch(args):
   except ValueError as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
-  counts = {s: sum(r["status"] == s for r in results) for s in ("passed", "failed", "error")}
   for result in results:
     if result["status"] != "passed":
       print(f"robowriter: {result['id'] or '(no id)'}: {result['status']}"
             + (f": {result['error']}" if result["error"] else ""), file=sys.stderr)
-  print(f"{len(results)} rows: {counts['passed']} passed, {counts['failed']} failed, "
-        f"{counts['error']} errors; see {args.out}/summary.csv and {args.out}/index.html")
-  return 0 if counts["passed"] == len(results) else 1
+  print(f"{gallery.counts(results)}; see {args.out}/summary.csv and {args.out}/index.html")
+  return 0 if all(r["status"] == "passed" for r in results) else 1
 
 
 def _run(args):

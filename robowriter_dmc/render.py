@@ -18,34 +18,15 @@ INK_RGBA = np.array([0.08, 0.1, 0.45, 1.0], dtype=np.float32)
 # Drawn wider than a pen line so it shows at the default resolutions.
 _INK_WIDTH_M = 0.0025
 _INK_LINE_PX = 3
-# Ink pieces are about this long: enough for smooth curves on screen.
-_INK_PIECE_M = 0.001
 # Lifted off the surface a little so the paper does not hide it.
 _INK_LIFT_M = 0.0003
-_MAX_INK_PIECES = 60000
+# Room in a renderer's scene for ink.
+_MAX_INK_PIECES = 10000
 # A video's ink lines stay this close to where the tip was (a 640x480 frame's
-# pixel is about 1 mm of paper).
+# pixel is about 1 mm of paper). A line costs Mesa's CPU renderer about 8 us a
+# frame: past the budget the tolerance doubles (500 characters take ~6000).
 _TRAIL_TOLERANCE_M = 1e-4
-
-
-def ink_segments(polylines, surface=None, piece_m=_INK_PIECE_M):
-  """(K, 2, 3) start and end points of the capsules that draw the ink.
-
-  Args:
-    polylines: the inked polylines, (N, 3) arrays.
-    surface: lifts the ink along its normal if given, so it is not hidden.
-    piece_m: length of a piece; raised if the ink would need too many.
-  """
-  polylines = [p for p in polylines if len(p) >= 2]
-  total = sum(geometry.polyline_length(p) for p in polylines)
-  piece_m = max(piece_m, total / _MAX_INK_PIECES)
-  pieces = []
-  for polyline in polylines:
-    points = geometry.resample(polyline, piece_m)
-    if surface is not None:
-      points = points + _INK_LIFT_M * surface.normal(points)
-    pieces.append(np.stack([points[:-1], points[1:]], axis=1))
-  return np.concatenate(pieces) if pieces else np.zeros((0, 2, 3))
+_TRAIL_MAX_LINES = 8000
 
 
 class InkTrail:
@@ -65,7 +46,7 @@ class InkTrail:
     max_lines: most lines to hold.
   """
 
-  def __init__(self, surface=None, tolerance_m=_TRAIL_TOLERANCE_M, max_lines=_MAX_INK_PIECES):
+  def __init__(self, surface=None, tolerance_m=_TRAIL_TOLERANCE_M, max_lines=_TRAIL_MAX_LINES):
     self._surface = surface
     self.tolerance_m = tolerance_m
     self._max_lines = max_lines
@@ -148,10 +129,21 @@ class InkTrail:
     self.generation += 1
 
 
-def _draw_lines(scene, first, segments, kind, width):
-  """Writes `segments` into the scene's geoms from index `first` on; returns the index after."""
+def draw_lines(scene, first, segments, kind=mujoco.mjtGeom.mjGEOM_LINE, width=_INK_LINE_PX):
+  """Writes ink `segments` into a scene's geoms from index `first` on.
+
+  Args:
+    scene: an `MjvScene` (a renderer's, or a viewer's user scene).
+    first: the first geom index to write.
+    segments: (K, 2, 3) start and end points.
+    kind: mjGEOM_LINE (`width` in pixels) or mjGEOM_CAPSULE (radius in m).
+    width: see `kind`.
+
+  Returns:
+    The index after the last geom written (at most `scene.maxgeom`).
+  """
   stop = min(first + len(segments), scene.maxgeom)
-  scene.ngeom = max(scene.ngeom, stop)
+  scene.ngeom = max(scene.ngeom, stop)  # the bindings expose geoms up to ngeom
   geoms = scene.geoms
   for index, (start, end) in zip(range(first, stop), segments):
     geom = geoms[index]
@@ -161,6 +153,29 @@ def _draw_lines(scene, first, segments, kind, width):
 
 
 _ZERO3, _EYE9 = np.zeros(3), np.eye(3).ravel()
+
+
+class TrailDrawing:
+  """Keeps an `InkTrail` drawn in a scene whose geoms past `first` persist between frames.
+
+  A renderer's scene keeps the geoms past the model's from one frame to the
+  next, and so does a viewer's user scene: each `draw` writes only the lines
+  committed since the last, then the open line, unless the trail was
+  coarsened or the first index moved.
+  """
+
+  def __init__(self):
+    self._drawn = (None, None, 0)  # (trail generation, first geom, committed lines drawn)
+
+  def draw(self, scene, first, trail, kind=mujoco.mjtGeom.mjGEOM_LINE, width=_INK_LINE_PX):
+    """Brings the scene's ink up to `trail`; returns the geom count (the new `scene.ngeom`)."""
+    generation, drawn_first, drawn = self._drawn
+    if (generation, drawn_first) != (trail.generation, first):
+      drawn = 0
+    end = draw_lines(scene, first + drawn, trail.committed[drawn:], kind, width)
+    self._drawn = (trail.generation, first, end - first)
+    scene.ngeom = draw_lines(scene, end, trail.open_lines(), kind, width)
+    return scene.ngeom
 
 
 class Renderer:
@@ -186,7 +201,7 @@ class Renderer:
       physics.model.vis.quality.offsamples = 0
     self._physics = physics
     self._ink = np.zeros((0, 2, 3))
-    self._drawn = (None, None, 0)  # (trail generation, first ink geom, lines drawn) in the scene
+    self._drawing = TrailDrawing()
     self._camera = engine.Camera(physics, height=height, width=width, camera_id=camera,
                                  max_geom=physics.model.ngeom + max_ink_pieces + 100,
                                  scene_callback=self._scene_callback)
@@ -194,24 +209,16 @@ class Renderer:
   def _scene_callback(self, physics, scene):
     kind, width = ((mujoco.mjtGeom.mjGEOM_LINE, _INK_LINE_PX) if self._fast else
                    (mujoco.mjtGeom.mjGEOM_CAPSULE, _INK_WIDTH_M / 2))
-    first = scene.ngeom
-    if not isinstance(self._ink, InkTrail):
-      _draw_lines(scene, first, self._ink, kind, width)
-      return
-    # The scene's geoms past the model's keep last frame's ink: add only the new lines.
-    generation, drawn_first, drawn = self._drawn
-    if (generation, drawn_first) != (self._ink.generation, first):
-      drawn = 0
-    committed = self._ink.committed
-    end = _draw_lines(scene, first + drawn, committed[drawn:], kind, width)
-    self._drawn = (self._ink.generation, first, end - first)
-    scene.ngeom = _draw_lines(scene, end, self._ink.open_lines(), kind, width)
+    if isinstance(self._ink, InkTrail):
+      self._drawing.draw(scene, scene.ngeom, self._ink, kind, width)
+    else:
+      draw_lines(scene, scene.ngeom, self._ink, kind, width)
 
   def render(self, ink=None):
     """(height, width, 3) uint8 image.
 
     Args:
-      ink: an `InkTrail`, or (K, 2, 3) segments from `ink_segments`, or None.
+      ink: an `InkTrail`, or (K, 2, 3) segment end points, or None.
     """
     self._ink = np.zeros((0, 2, 3)) if ink is None else ink
     if self._physics is not self._source:
@@ -232,10 +239,21 @@ class Renderer:
       self._physics.free()
 
 
-def render_task(env, camera="top_down", width=640, height=480):
-  """One frame of a writing environment now, with the ink written so far."""
+def render_task(env, camera="top_down", width=640, height=480, ink=None):
+  """One picture of a writing environment now, with the ink written so far.
+
+  Args:
+    env: a robowriter environment.
+    camera, width, height: as for `Renderer`.
+    ink: the episode's `InkTrail`, if one is kept up to date; else one is
+      made from the whole record. Its simplified lines are drawn as capsules:
+      a few hundred for a line of text where 1 mm pieces take thousands.
+  """
+  if ink is None:
+    ink = InkTrail(env.task.surface)
+  ink.update(env.task)
   renderer = Renderer(env.physics, camera, width, height)
   try:
-    return renderer.render(ink_segments(env.task.ink_polylines(), env.task.surface))
+    return renderer.render(ink.segments())
   finally:
     renderer.close()

@@ -141,3 +141,45 @@ def test_fast_frames_show_the_arm_where_the_physics_has_it(written_env):
     env.physics.forward()
     fast.close()
   assert np.abs(moved - before).mean() > 1.0
+
+
+def _projected(env, camera, width, height, points):
+  """(N, 2) pixel (column, row) of world `points` in a camera's image."""
+  from dm_control.mujoco import engine  # pylint: disable=g-import-not-at-top
+  matrix = engine.Camera(env.physics, height=height, width=width, camera_id=camera).matrix
+  homogeneous = np.hstack([points, np.ones((len(points), 1))]) @ matrix.T
+  return homogeneous[:, :2] / homogeneous[:, 2:]
+
+
+def _ink_mask(image):
+  """Pixels of the ink's hue: much bluer than red or green (the paper is white)."""
+  red, green, blue = np.moveaxis(image.astype(int), -1, 0)
+  return (blue > red + 40) & (blue > green + 40)
+
+
+@pytest.mark.parametrize("fast", [False, True])
+def test_the_pictures_ink_lies_where_the_recorded_tip_was(written_env, fast):
+  env, width, height = written_env, 640, 480
+  inked = np.concatenate(env.task.ink_polylines())
+  trail = render.InkTrail(env.task.surface)
+  trail.update(env.task)
+  renderer = render.Renderer(env.physics, "top_down", width, height, fast=fast)
+  try:
+    image = renderer.render(trail.segments())
+  finally:
+    renderer.close()
+  mask = _ink_mask(image)
+  assert mask.sum() > 100  # not blank
+  columns, rows = np.round(_projected(env, "top_down", width, height, inked)).astype(int).T
+  ink_at_tip = [mask[max(r - 1, 0):r + 2, max(c - 1, 0):c + 2].any() for c, r in zip(columns, rows)]
+  assert np.mean(ink_at_tip) > 0.95
+  # And no ink where the tip never was: near the writing (the arm's dark blue-grey
+  # shading is out of it), every ink pixel within 3 px of a recorded point.
+  box = np.zeros_like(mask)
+  box[max(rows.min() - 20, 0):rows.max() + 21, max(columns.min() - 20, 0):columns.max() + 21] = True
+  mask &= box
+  tip_image = np.zeros_like(mask)
+  tip_image[np.clip(rows, 0, height - 1), np.clip(columns, 0, width - 1)] = True
+  from scipy import ndimage  # pylint: disable=g-import-not-at-top
+  near_tip = ndimage.binary_dilation(tip_image, iterations=3)
+  assert (mask & ~near_tip).sum() < 0.02 * mask.sum()

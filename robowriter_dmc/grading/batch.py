@@ -137,8 +137,16 @@ def _publish_row(row, outcome, out_dir):
   return result
 
 
-def run_row(row, work_dir, row_timeout_s, video):
+def run_row(row, work_dir, row_timeout_s, video, render_threads=None):
   """Runs one row's `robowriter run` into `work_dir` in a process of its own.
+
+  Args:
+    row: a `roster.Row` without an error.
+    work_dir: the folder to run into.
+    row_timeout_s: wall-clock seconds before the run is stopped.
+    video: write the run's video.
+    render_threads: threads for Mesa's CPU renderer (LP_NUM_THREADS), unless
+      the environment sets them; None leaves Mesa's default (every core).
 
   Returns:
     A dict: `work_dir`; `report` (the run's report dict) if the run
@@ -149,6 +157,8 @@ def run_row(row, work_dir, row_timeout_s, video):
   environment = dict(os.environ)
   environment.setdefault("MUJOCO_GL", "egl")
   environment.setdefault("PYOPENGL_PLATFORM", environment["MUJOCO_GL"])
+  if render_threads:
+    environment.setdefault("LP_NUM_THREADS", str(render_threads))
   started = time.monotonic()
   process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              text=True, env=environment)
@@ -212,11 +222,13 @@ class _LocalRows:
 
   def __init__(self, jobs):
     self._pool = concurrent.futures.ThreadPoolExecutor(jobs)
+    # Rows at once share the cores: each renders on its share of them.
+    self._render_threads = max(1, (os.cpu_count() or 1) // jobs) if jobs > 1 else None
 
   def run(self, rows, out_dir, row_timeout_s, video):
     def run_here(row):
       work_dir = tempfile.mkdtemp(prefix=f"{_PARTIAL}{row.id}-", dir=out_dir)
-      return run_row(row, work_dir, row_timeout_s, video)
+      return run_row(row, work_dir, row_timeout_s, video, self._render_threads)
 
     futures = {self._pool.submit(run_here, row): row for row in rows}
     for future in concurrent.futures.as_completed(futures):

@@ -60,8 +60,11 @@ class VideoWriter:
   def __enter__(self):
     import imageio.v2 as iio2  # pylint: disable=g-import-not-at-top
     self._temporary = self._atomic.__enter__()
+    # x264's "veryfast" preset: a third less encoding time than its default,
+    # for files about 10% larger.
     self._writer = iio2.get_writer(self._temporary, format="FFMPEG", fps=self._fps,
-                                   codec="libx264", quality=7, macro_block_size=16)
+                                   codec="libx264", quality=7, macro_block_size=16,
+                                   ffmpeg_params=["-preset", "veryfast"])
     return self
 
   def append(self, frame):

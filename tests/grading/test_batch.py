@@ -14,6 +14,7 @@ import pytest
 
 from robowriter_dmc import cli
 from robowriter_dmc.grading import batch
+from tests import browser
 
 _BUNDLE = {"plane_text.png", "plane_text_overview.png", "plane_text_paper.png",
            "plane_text_joints.png", "plane_text_trajectory.npz", "plane_text_report.json",
@@ -89,7 +90,14 @@ def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
   assert "escape" not in " ".join(os.listdir(out)) and not _row_processes(out)
   gallery = (out / "index.html").read_text(encoding="utf-8")
   assert gallery.count("<article class='card ") == 9 and "good/plane_text_paper.png" in gallery
-  assert "9 rows: 1 passed, 1 failed, 7 errors" in capsys.readouterr().out
+  assert "9 rows: 1 passed, 1 failed, 7 errors;" in capsys.readouterr().out
+  if browser.CHROMIUM:  # the class's real gallery, as an instructor opens it
+    with browser.open_page(str(out / "index.html"), height_px=2400) as page:
+      assert page.evaluate("document.querySelectorAll('.card').length") == 9
+      assert page.evaluate("Array.from(document.images, i => i.naturalWidth > 0)") == [True] * 2
+      page.screenshot(tmp_path / "gallery.png")
+      assert page.console_errors == []
+    assert iio2.imread(tmp_path / "gallery.png")[..., :3].std() > 20
 
 
 def _start_batch(roster, out, *flags):
