@@ -11,6 +11,7 @@ and the other rows still run.
 
 import csv
 import dataclasses
+import hashlib
 import os
 import re
 
@@ -65,8 +66,13 @@ class Row:
     return arguments
 
   def spec(self):
-    """What decides the run's result: a finished run with the same spec is not redone."""
-    return dict(task=self.task, options=dict(sorted(self.options.items())), policy=self.policy)
+    """What decides the run's result: a finished run with the same spec is not redone.
+
+    A policy file's contents are part of it (as a SHA-256), so a student's
+    corrected controller is run again.
+    """
+    return dict(task=self.task, options=dict(sorted(self.options.items())), policy=self.policy,
+                policy_sha256=_file_digest(self.policy))
 
 
 def read(path):
@@ -119,6 +125,18 @@ def check_id(run_id):
     return (f"id {run_id!r} is not a plain name (letters, digits, '_', '-' and '.' inside, "
             "at most 100)")
   return None
+
+
+def _file_digest(policy):
+  """The SHA-256 of a FILE.py:FUNCTION policy's file, or None (a module, or no file)."""
+  path = (policy or "").rpartition(":")[0]
+  if not path.endswith(".py"):
+    return None
+  try:
+    with open(path, "rb") as f:
+      return hashlib.sha256(f.read()).hexdigest()
+  except OSError:
+    return None
 
 
 def _row(line, cells, roster_folder, error):

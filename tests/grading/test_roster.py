@@ -77,3 +77,13 @@ def test_the_spec_changes_with_what_decides_the_result(tmp_path):
   first, same, other = roster.read(_write(
       tmp_path, "id,task,text\na,plane_text,Hi\nb,plane_text,Hi\nc,plane_text,Ho\n"))
   assert first.spec() == same.spec() != other.spec()
+
+
+def test_the_spec_changes_when_the_policy_file_does(tmp_path):
+  policy = tmp_path / "mine.py"
+  policy.write_text("def make(env):\n  return None\n")
+  path = _write(tmp_path, "id,task,policy\na,plane_text,mine.py:make\n")
+  before = roster.read(path)[0].spec()
+  assert roster.read(path)[0].spec() == before
+  policy.write_text("def make(env):\n  return print\n")
+  assert roster.read(path)[0].spec() != before
