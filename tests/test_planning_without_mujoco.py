@@ -14,6 +14,8 @@ def test_planning_layers_need_no_mujoco():
       from robowriter_dmc import ik, layout, plan, surfaces
       moves = plan.plan_strokes(layout.layout_text("Li 李"), surfaces.Sphere.through((0, 0.35, 0.1)))
       assert moves and robowriter_dmc.ALL_TASKS == ()
+      from robowriter_dmc import exercises  # the notebooks' checkers are planning-level too
+      assert not exercises.check_minjerk(lambda tau: tau)
       print("ok")
   """)
   result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,

@@ -1,0 +1,18 @@
+"""Exercises that grade themselves: checkers for the functions students write in the notebooks.
+
+Each `check_*` calls the student's function on many inputs, compares what it
+returns with the package's own answer, and gives a `Verdict`: passed or not,
+and in plain words what is wrong ("at tau = 0.5 your u is 0.42, expected
+0.5"). A function that still raises NotImplementedError is "not implemented
+yet", not a traceback. Pure numpy: no MuJoCo needed.
+
+    from robowriter_dmc import exercises
+    exercises.check_minjerk(my_u)
+"""
+
+from robowriter_dmc.exercises.checking import Verdict
+from robowriter_dmc.exercises.dls import check_dls_step
+from robowriter_dmc.exercises.minjerk import check_minjerk
+from robowriter_dmc.exercises.projection import check_sphere_projection
+
+__all__ = ["Verdict", "check_dls_step", "check_minjerk", "check_sphere_projection"]

@@ -1,0 +1,46 @@
+"""Exercise: the minimum-jerk scaling u(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, and its derivatives."""
+
+import numpy as np
+
+from robowriter_dmc import timing
+from robowriter_dmc.exercises import checking
+
+_TOLERANCE = 1e-6
+# Normalised times tried: the ends, the middle, and a spread between.
+_TAUS = np.concatenate([[0.0, 1.0, 0.5, 0.25, 0.75],
+                        np.random.default_rng(0).uniform(0.0, 1.0, 40)])
+
+
+def check_minjerk(u, du=None, ddu=None):
+  """Checks a student's minimum-jerk scaling (and, if given, its derivatives).
+
+  Args:
+    u: function of a normalised time tau in [0, 1] (a float) returning
+      u(tau), the fraction of the move done.
+    du, ddu: optional functions returning du/dtau and d2u/dtau2.
+
+  Returns:
+    A `Verdict`.
+  """
+  def check():
+    for name, function, index in (("u", u, 0), ("du/dtau", du, 1), ("d2u/dtau2", ddu, 2)):
+      if function is None:
+        continue
+      for tau in _TAUS:
+        value = float(checking.as_array(checking.call(function, float(tau)), (), f"your {name}"))
+        expected = float(timing.minjerk(tau)[index])
+        if abs(value - expected) > _TOLERANCE:
+          raise checking.Failed(f"at tau = {tau:.4g} your {name} is {value:.4g}, expected "
+                                f"{expected:.4g}" + _hint(name, tau))
+    checked = [n for n, f in (("u", u), ("du/dtau", du), ("d2u/dtau2", ddu)) if f is not None]
+    return (f"{', '.join(checked)} match the reference at {len(_TAUS)} times in [0, 1], "
+            f"within {_TOLERANCE:g}")
+  return checking.run("minimum-jerk scaling", check)
+
+
+def _hint(name, tau):
+  if tau in (0.0, 1.0) and name != "u":
+    return " (a minimum-jerk move starts and ends at rest, with no acceleration)"
+  if tau in (0.0, 1.0):
+    return " (the move is all to do at tau = 0 and done at tau = 1)"
+  return ""

@@ -1,0 +1,148 @@
+"""The exercises' checkers: right answers pass, and each kind of wrong answer is named."""
+
+import numpy as np
+import pytest
+
+from robowriter_dmc import exercises
+from robowriter_dmc.exercises import checking
+from robowriter_dmc.exercises import dls
+
+
+def _not_yet(*_):
+  raise NotImplementedError
+
+
+# -- minimum jerk --------------------------------------------------------------
+
+def _u(tau):
+  return 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+
+
+def _du(tau):
+  return 30 * tau**2 - 60 * tau**3 + 30 * tau**4
+
+
+def _ddu(tau):
+  return 60 * tau - 180 * tau**2 + 120 * tau**3
+
+
+def test_the_minjerk_scaling_and_its_derivatives_pass():
+  verdict = exercises.check_minjerk(_u, _du, _ddu)
+  assert verdict and verdict.passed, verdict
+  assert "u, du/dtau, d2u/dtau2 match" in str(verdict)
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda tau: tau, "at tau = 0.25 your u is 0.25, expected 0.1035"),  # linear timing
+    (lambda tau: 10 * tau**3 - 15 * tau**4 + 6 * tau**5 + 0.01, "at tau = 0 your u is 0.01"),
+    (lambda tau: 10 * tau**3 - 15 * tau**4 + 5 * tau**5, "at tau = 1 your u is 0, expected 1"),
+])
+def test_a_wrong_scaling_is_told_where_it_is_wrong(wrong, says):
+  verdict = exercises.check_minjerk(wrong)
+  assert not verdict
+  assert says in verdict.message, verdict.message
+
+
+def test_a_smoothstep_right_at_0_half_and_1_is_caught_where_it_differs():
+  verdict = exercises.check_minjerk(lambda tau: 3 * tau**2 - 2 * tau**3)
+  assert not verdict and verdict.message.startswith("at tau = 0.25 your u is 0.1562")
+
+
+def test_a_wrong_derivative_at_the_ends_gets_the_rest_hint():
+  verdict = exercises.check_minjerk(_u, lambda tau: 30 * tau**2 - 60 * tau**3 + 30 * tau**4 + 1)
+  assert not verdict and "at tau = 0 your du/dtau is 1" in verdict.message
+  assert "starts and ends at rest" in verdict.message
+
+
+def test_an_unfilled_function_is_not_implemented_yet():
+  verdict = exercises.check_minjerk(_not_yet)
+  assert not verdict and verdict.message == checking.NOT_IMPLEMENTED
+  assert str(verdict).startswith("NOT YET minimum-jerk scaling: not implemented yet")
+
+
+@pytest.mark.parametrize("broken, says", [
+    (lambda tau: 1 / 0, "your function raised ZeroDivisionError: division by zero, when called "
+                        "with 0"),
+    (lambda tau: [tau, tau], "your u has shape (2,), expected ()"),
+    (lambda tau: float("nan"), "your u has NaN or infinite values"),
+    (lambda tau: "half", "your u should be numbers, got 'half'"),
+    (lambda tau: None, "your function returned None where your u should be: does it `return`"),
+])
+def test_a_function_that_breaks_is_told_how_not_a_traceback(broken, says):
+  verdict = exercises.check_minjerk(broken)
+  assert not verdict and says in verdict.message, verdict.message
+
+
+# -- sphere projection -----------------------------------------------------------
+
+def _project(x, y, centre, radius_m, convex):
+  side = 1.0 if convex else -1.0
+  return centre[2] + side * np.sqrt(radius_m**2 - (x - centre[0])**2 - (y - centre[1])**2)
+
+
+def test_the_projection_passes_on_both_sides():
+  verdict = exercises.check_sphere_projection(_project)
+  assert verdict, verdict
+  assert "inside and outside" in verdict.message
+
+
+def test_writing_on_the_wrong_side_is_named():
+  verdict = exercises.check_sphere_projection(
+      lambda x, y, centre, radius_m, convex: _project(x, y, centre, radius_m, not convex))
+  assert not verdict and "that is the other side of the sphere" in verdict.message
+  assert "inside (concave)" in verdict.message
+
+
+def test_a_projection_about_the_origin_is_wrong_where_the_centre_is_not():
+  verdict = exercises.check_sphere_projection(
+      lambda x, y, centre, radius_m, convex: _project(x, y, (0.0, 0.0, centre[2]), radius_m,
+                                                      convex))
+  assert not verdict and "your z is" in verdict.message and "expected" in verdict.message
+
+
+def test_an_unfilled_projection_is_not_implemented_yet():
+  assert exercises.check_sphere_projection(_not_yet).message == checking.NOT_IMPLEMENTED
+
+
+# -- damped least squares ----------------------------------------------------------
+
+def _dls(jacobian, error, damping):
+  return jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping**2 * np.eye(len(error)),
+                                      error)
+
+
+def test_the_dls_step_passes():
+  verdict = exercises.check_dls_step(_dls)
+  assert verdict, verdict
+
+
+def test_the_reference_is_the_formula_the_message_names():
+  rng = np.random.default_rng(5)
+  jacobian, error = rng.normal(size=(3, 6)), rng.normal(size=3)
+  np.testing.assert_allclose(dls.reference_step(jacobian, error, 0.1),
+                             np.linalg.solve(jacobian.T @ jacobian + 0.01 * np.eye(6),
+                                             jacobian.T @ error), atol=1e-12)
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda j, e, d: -_dls(j, e, d), "your step moves the tip away from the target"),
+    (lambda j, e, d: np.linalg.pinv(j) @ e, "that is the plain pseudo-inverse"),
+    (lambda j, e, d: j.T @ e, "that is the Jacobian transpose"),
+    (lambda j, e, d: _dls(j, e, d)[:3], "has shape (3,), expected (6,)"),
+    (lambda j, e, d: _dls(j, e, 2 * d), "your dq is"),
+])
+def test_a_wrong_step_is_told_what_it_did(wrong, says):
+  verdict = exercises.check_dls_step(wrong)
+  assert not verdict and says in verdict.message, verdict.message
+
+
+def test_the_step_may_not_change_the_inputs_it_was_given():
+  def mutating(jacobian, error, damping):
+    dq = _dls(jacobian, error, damping)
+    jacobian[:] = 0  # a student's in-place mistake must not change the reference
+    return dq
+  assert exercises.check_dls_step(mutating)
+
+
+def test_an_unfilled_step_is_not_implemented_yet():
+  assert exercises.check_dls_step(_not_yet).message == checking.NOT_IMPLEMENTED
