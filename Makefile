@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: setup fonts demo test bench clean
+.PHONY: setup fonts demo test bench student-notebooks clean
 
 setup: $(STAMP) fonts
 
@@ -30,6 +30,10 @@ demo: setup
 
 test: setup
 	$(BIN)/python -m pytest tests notebooks --nbval-lax -p no:cacheprovider
+
+# The notebooks as students get them: solutions and outputs cleared (nbgrader's ClearSolutions).
+student-notebooks: setup
+	$(BIN)/python -m robowriter_dmc.exercises.student notebooks out/student
 
 # The benchmarks (not timed tests): bench-only packages, then the tables of
 # docs/motion.md, docs/control.md and README.md.

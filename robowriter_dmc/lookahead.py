@@ -187,38 +187,26 @@ def time_law(arc, speed, smoothing_s, clock_s=_CLOCK_S):
 class BlendedTiming:
   """One look-ahead speed profile per stroke and per pen-up hop.
 
-  The defaults and why (docs/timing.md):
+  The defaults, each with its reason in docs/timing.md:
 
   Attributes:
-    pen_speed_mps: pen-down speed limit. 0.2 m/s, near NextDraw's 178 mm/s
-      handwriting mode and AxiDraw's 200 mm/s maximum: the arm tracks it
-      within a few hundredths of a millimetre.
-    pen_accel_mps2: pen-down acceleration, along and across the path. 2 m/s^2,
-      between AxiDraw's 1 and the UR's own movel default of 1.2 doubled: the
-      servos follow it without visible error.
-    junction_deviation_m: cornering tolerance at sharp corners, GRBL's delta.
-      0.1 mm, between AxiDraw's 0.05 mm and NextDraw's 0.2 mm curve
-      tolerance: corners are taken slowly enough to stay sharp.
+    pen_speed_mps: pen-down speed limit, 0.3 m/s.
+    pen_accel_mps2: pen-down acceleration, along and across the path, 3 m/s^2.
+    junction_deviation_m: cornering tolerance at sharp corners (GRBL's
+      delta), 0.1 mm.
     corner_tolerance_m: how far the path may leave a stroke's polygon
-      corners to round them. 0.2 mm, NextDraw's handwriting tolerance: a
-      Hershey 'O' (a polygon of 2-3 mm sides at 60 mm letters) becomes the
-      smooth curve it stands for, under the width of a pen's line.
+      corners to round them, 0.2 mm.
     sharp_corner_rad: joins that turn more than this (45 degrees) are corners
       of the letter: kept sharp, and the pen stops on them.
     path_smoothing_m: the Gaussian's sigma that smooths each stretch between
-      stops. 0.5 mm: curvature becomes continuous, and a curve of 5 mm radius
-      moves by 0.025 mm.
-    curvature_window_m: the span over which curvature is measured. 1 mm:
-      it averages out the sampling, not the shape.
-    travel_speed_mps: pen-up speed limit. 0.5 m/s (the issue's limit).
-    travel_accel_mps2: pen-up acceleration. 3 m/s^2: short hops are
-      acceleration-bound, and the arm carries only a pen.
+      stops, 0.5 mm.
+    curvature_window_m: the span over which curvature is measured, 1 mm.
+    travel_speed_mps: pen-up speed limit, 0.5 m/s.
+    travel_accel_mps2: pen-up acceleration, 6 m/s^2.
     travel_corner_m: radius of the rounded corners of a pen-up hop (lift,
-      across, down). 10 mm: the hop flows without stopping at its corners,
-      and the pen still comes down vertically onto the next stroke.
-    smoothing_s: each of the two moving averages on the velocity. 30 ms:
-      jerk at most 2 a / 0.03 s, continuous acceleration, at a cost of 60 ms
-      per move.
+      across, down), 5 cm.
+    smoothing_s: each of the two moving averages on the velocity, 20 ms:
+      jerk at most 2 a / smoothing, continuous acceleration.
     joint_speed_caps: optional function (N, 3) points -> (N,) m/s, the pen
       speed at which the fastest joint reaches its limit there.
   """

@@ -44,3 +44,42 @@ def _hint(name, tau):
   if tau in (0.0, 1.0):
     return " (the move is all to do at tau = 0 and done at tau = 1)"
   return ""
+
+
+def _duration_cases():
+  """(distance, peak_speed, peak_accel): some limited by the speed, some by the acceleration."""
+  rng = np.random.default_rng(3)
+  cases = [(0.02, 0.05, 0.5), (0.002, 0.05, 0.5), (0.1, 0.1, 10.0), (0.001, 1.0, 0.1)]
+  cases += [(float(rng.uniform(1e-3, 0.2)), float(rng.uniform(0.01, 0.5)),
+             float(rng.uniform(0.1, 5.0))) for _ in range(20)]
+  return cases
+
+
+def check_minjerk_duration(duration):
+  """Checks a student's shortest minimum-jerk duration under a speed and an acceleration limit.
+
+  Args:
+    duration: function (distance_m, peak_speed_mps, peak_accel_mps2) -> the
+      shortest T, seconds, for which a minimum-jerk move of that length keeps
+      under both limits.
+
+  Returns:
+    A `Verdict`.
+  """
+  def check():
+    for distance, speed, accel in _duration_cases():
+      value = float(checking.as_array(checking.call(duration, distance, speed, accel), (),
+                                      "your T"))
+      expected = timing.minjerk_duration(distance, speed, accel)
+      if abs(value - expected) > 1e-9 * max(expected, 1.0):
+        by_speed = 15 / 8 * distance / speed
+        by_accel = np.sqrt(10 * np.sqrt(3) / 3 * distance / accel)
+        hint = ""
+        if np.isclose(value, by_speed):
+          hint = ": that keeps the speed limit only; the acceleration limit needs more time here"
+        elif np.isclose(value, by_accel):
+          hint = ": that keeps the acceleration limit only; the speed limit needs more time here"
+        raise checking.Failed(f"for {distance:.4g} m at up to {speed:.4g} m/s and {accel:.4g} m/s^2 "
+                              f"your T is {value:.4g} s, expected {expected:.4g} s{hint}")
+    return f"T matches the reference on {len(_duration_cases())} moves, speed- and accel-limited"
+  return checking.run("minimum-jerk duration", check)

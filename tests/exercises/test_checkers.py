@@ -73,6 +73,24 @@ def test_a_function_that_breaks_is_told_how_not_a_traceback(broken, says):
   assert not verdict and says in verdict.message, verdict.message
 
 
+def _duration(distance, speed, accel):
+  return max(15 / 8 * distance / speed, np.sqrt(10 * np.sqrt(3) / 3 * distance / accel))
+
+
+def test_the_minjerk_duration_passes():
+  assert exercises.check_minjerk_duration(_duration)
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda d, v, a: 15 / 8 * d / v, "keeps the speed limit only"),
+    (lambda d, v, a: np.sqrt(10 * np.sqrt(3) / 3 * d / a), "keeps the acceleration limit only"),
+    (lambda d, v, a: d / v, "for 0.02 m at up to 0.05 m/s and 0.5 m/s^2 your T is 0.4 s"),
+])
+def test_a_wrong_duration_is_told_which_limit_it_forgot(wrong, says):
+  verdict = exercises.check_minjerk_duration(wrong)
+  assert not verdict and says in verdict.message, verdict.message
+
+
 # -- sphere projection -----------------------------------------------------------
 
 def _project(x, y, centre, radius_m, convex):

@@ -1,0 +1,78 @@
+"""Student versions of the notebooks: no solution survives, and the checkers say "not implemented yet"."""
+
+import pathlib
+
+import nbclient
+import nbformat
+import pytest
+
+from robowriter_dmc.exercises import checking
+from robowriter_dmc.exercises import student
+
+_NOTEBOOKS = pathlib.Path(__file__).resolve().parents[2] / "notebooks"
+
+
+def _solution_lines(notebook):
+  """The code lines between the solution markers, stripped, in every cell."""
+  lines, inside = [], False
+  for cell in notebook.cells:
+    for line in cell.source.splitlines():
+      if line.strip() == student.BEGIN:
+        inside = True
+      elif line.strip() == student.END:
+        inside = False
+      elif inside and line.strip():
+        lines.append(line.strip())
+  return lines
+
+
+def _regions(notebook):
+  """How many solution regions the notebook has."""
+  return sum(cell.source.count(student.BEGIN) for cell in notebook.cells)
+
+
+@pytest.fixture(scope="module")
+def student_dir(tmp_path_factory):
+  out = tmp_path_factory.mktemp("student")
+  written = student.write_student_versions(str(_NOTEBOOKS), str(out))
+  assert len(written) == len(list(_NOTEBOOKS.glob("*.ipynb")))
+  return out
+
+
+def test_no_solution_survives_and_no_output_shows(student_dir):
+  with_exercises = 0
+  for path in sorted(_NOTEBOOKS.glob("*.ipynb")):
+    teacher = nbformat.read(path, as_version=4)
+    pupil = nbformat.read(student_dir / path.name, as_version=4)
+    solutions = _solution_lines(teacher)
+    text = "\n".join(cell.source for cell in pupil.cells)
+    assert student.BEGIN not in text and student.END not in text
+    assert [line for line in solutions if line in text.splitlines() or f" {line}" in text] == []
+    assert all(not cell.get("outputs") for cell in pupil.cells if cell.cell_type == "code")
+    if solutions:
+      with_exercises += 1
+      assert text.count("raise NotImplementedError()") == _regions(teacher)
+  assert with_exercises >= 1
+
+
+def test_the_unfilled_exercises_run_and_say_not_implemented_yet(student_dir):
+  """The imports and the exercise cells of each student notebook, run in a real kernel."""
+  for path in sorted(student_dir.glob("*.ipynb")):
+    pupil = nbformat.read(path, as_version=4)
+    headings = [i for i, cell in enumerate(pupil.cells)
+                if cell.cell_type == "markdown" and cell.source.startswith("## Exercises")]
+    if not headings or "raise NotImplementedError()" not in "".join(c.source for c in pupil.cells):
+      continue
+    code = [cell for cell in pupil.cells if cell.cell_type == "code"]
+    exercises = [cell for cell in pupil.cells[headings[0]:] if cell.cell_type == "code"]
+    pupil.cells = [code[0]] + exercises  # the first code cell holds the imports
+    nbclient.NotebookClient(pupil, timeout=120, kernel_name="python3").execute()
+    outputs = [o for cell in pupil.cells for o in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    shown = "\n".join(o.get("data", {}).get("text/plain", "") for o in outputs)
+    assert shown.count(checking.NOT_IMPLEMENTED) == len(exercises), shown
+
+
+def test_a_folder_without_notebooks_is_a_value_error(tmp_path):
+  with pytest.raises(ValueError, match="no notebooks"):
+    student.write_student_versions(str(tmp_path), str(tmp_path / "out"))
