@@ -61,16 +61,18 @@ def test_the_unfilled_exercises_run_and_say_not_implemented_yet(student_dir):
     pupil = nbformat.read(path, as_version=4)
     headings = [i for i, cell in enumerate(pupil.cells)
                 if cell.cell_type == "markdown" and cell.source.startswith("## Exercises")]
-    if not headings or "raise NotImplementedError()" not in "".join(c.source for c in pupil.cells):
+    if "raise NotImplementedError()" not in "".join(c.source for c in pupil.cells):
       continue
+    assert headings, f"{path.name} has exercises but no '## Exercises' cell"
     code = [cell for cell in pupil.cells if cell.cell_type == "code"]
     exercises = [cell for cell in pupil.cells[headings[0]:] if cell.cell_type == "code"]
     pupil.cells = [code[0]] + exercises  # the first code cell holds the imports
     nbclient.NotebookClient(pupil, timeout=120, kernel_name="python3").execute()
     outputs = [o for cell in pupil.cells for o in cell.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
-    shown = "\n".join(o.get("data", {}).get("text/plain", "") for o in outputs)
-    assert shown.count(checking.NOT_IMPLEMENTED) == len(exercises), shown
+    shown = "\n".join(o.get("text", "") + o.get("data", {}).get("text/plain", "") for o in outputs)
+    checked = [cell for cell in exercises if "exercises.check_" in cell.source]
+    assert checked and shown.count(checking.NOT_IMPLEMENTED) == len(checked), shown
 
 
 def test_a_folder_without_notebooks_is_a_value_error(tmp_path):
