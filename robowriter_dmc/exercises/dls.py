@@ -62,3 +62,33 @@ def _hint(jacobian, error, dq):
   if np.allclose(dq, jacobian.T @ error, rtol=1e-6, atol=1e-9):
     return ": that is the Jacobian transpose; the step needs (J J^T + lambda^2 I)^-1 too"
   return ""
+
+
+def check_manipulability(manipulability):
+  """Checks a student's Yoshikawa manipulability, w = sqrt(det(J J^T)).
+
+  Args:
+    manipulability: function (jacobian (m, 6)) -> w, how far the arm is from
+      a singularity (0 at one): the volume of the ellipsoid of tip velocities
+      that unit joint speeds reach.
+
+  Returns:
+    A `Verdict`.
+  """
+  def check():
+    for jacobian, _, _, kind in _cases():
+      if kind == "rank_deficient":  # det(J J^T) rounds to +-1e-30 there: no fair answer
+        continue
+      w = float(checking.as_array(checking.call(manipulability, jacobian.copy()), (),
+                                  "your manipulability"))
+      expected = float(np.sqrt(max(np.linalg.det(jacobian @ jacobian.T), 0.0)))
+      if abs(w - expected) > 1e-6 * max(expected, 1.0):
+        hint = ""
+        if np.isclose(w, np.linalg.det(jacobian @ jacobian.T)):
+          hint = ": that is det(J J^T); the manipulability is its square root"
+        elif np.isclose(w, 0.0, atol=1e-9) and expected > 1e-6:
+          hint = ": det(J^T J) is 0 for every arm with more joints than task rows; use J J^T"
+        raise checking.Failed(f"for a {kind.replace('_', '-')} {jacobian.shape[0]}x6 Jacobian your "
+                              f"manipulability is {w:.6g}, expected {expected:.6g}{hint}")
+    return "w matches sqrt(det(J J^T)) on well-conditioned and near-singular Jacobians"
+  return checking.run("manipulability", check)

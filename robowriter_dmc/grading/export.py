@@ -10,10 +10,9 @@ import os
 import tempfile
 
 import imageio.v3 as iio
-import matplotlib
-matplotlib.use("Agg")
-from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
-import numpy as np  # noqa: E402
+from matplotlib import figure as figure_lib
+from matplotlib import patches
+import numpy as np
 
 
 @contextlib.contextmanager
@@ -86,11 +85,14 @@ def save_json(data, path):
 
 def plot_paper(task, path, title=None):
   """Draws the ink seen from above, over the planned strokes and the area, to `path`."""
-  figure, axes = plt.subplots(figsize=(10, 5.6), dpi=120)
+  # A bare Figure, not pyplot: drawing a file must not change a notebook's backend.
+  figure = figure_lib.Figure(figsize=(10, 5.6), dpi=120)
+  axes = figure.subplots()
   area = task.area
-  axes.add_patch(plt.Rectangle((area.x_min_m, area.y_min_m), area.x_max_m - area.x_min_m,
-                               area.y_max_m - area.y_min_m, fill=False, lw=1, ec="0.6", ls="--"))
-  axes.add_patch(plt.Circle((0, 0), area.min_base_distance_m, color="0.9", zorder=0))
+  axes.add_patch(patches.Rectangle((area.x_min_m, area.y_min_m), area.x_max_m - area.x_min_m,
+                                   area.y_max_m - area.y_min_m, fill=False, lw=1, ec="0.6",
+                                   ls="--"))
+  axes.add_patch(patches.Circle((0, 0), area.min_base_distance_m, color="0.9", zorder=0))
   for polyline in task.plan_polylines():
     axes.plot(polyline[:, 0], polyline[:, 1], color="0.8", lw=4, solid_capstyle="round")
   for polyline in task.ink_polylines():
@@ -104,4 +106,3 @@ def plot_paper(task, path, title=None):
   figure.tight_layout()
   with atomic_path(path) as temporary:
     figure.savefig(temporary, format=os.path.splitext(path)[1][1:] or "png")
-  plt.close(figure)

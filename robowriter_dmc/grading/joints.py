@@ -7,13 +7,11 @@ joints in the same colours, the pen-down spans shaded.
 
 import os
 
-import matplotlib
-matplotlib.use("Agg")
-from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
-import numpy as np  # noqa: E402
+from matplotlib import figure as figure_lib
+import numpy as np
 
-from robowriter_dmc.entities import ur5e  # noqa: E402
-from robowriter_dmc.grading import export  # noqa: E402
+from robowriter_dmc.entities import ur5e
+from robowriter_dmc.grading import export
 
 _SPEED_LIMIT_RADPS = np.pi
 
@@ -30,7 +28,9 @@ def plot(task, path, title=None):
   t, q, dq = record["time"], record["joint_pos"], record["joint_vel"]
   accel = np.gradient(dq, t, axis=0) if len(t) > 1 else np.zeros_like(dq)
   down = record["pen_down"] > 0.5
-  figure, axes = plt.subplots(3, 1, figsize=(10, 7.5), dpi=110, sharex=True)
+  # A bare Figure, not pyplot: drawing a file must not change a notebook's backend.
+  figure = figure_lib.Figure(figsize=(10, 7.5), dpi=110)
+  axes = figure.subplots(3, 1, sharex=True)
   rows = ((q, "angle (rad)"), (dq, "speed (rad/s)"), (accel, "acceleration (rad/s$^2$)"))
   for ax, (values, label) in zip(axes, rows):
     for start, stop in _spans(down):
@@ -49,4 +49,3 @@ def plot(task, path, title=None):
   figure.tight_layout()
   with export.atomic_path(path) as temporary:
     figure.savefig(temporary, format=os.path.splitext(path)[1][1:] or "png")
-  plt.close(figure)

@@ -15,10 +15,9 @@ import collections
 import shutil
 import subprocess
 
-import matplotlib
-matplotlib.use("Agg")
-from matplotlib import pyplot as plt  # noqa: E402  pylint: disable=g-import-not-at-top
-import numpy as np  # noqa: E402
+from matplotlib import figure as figure_lib
+from matplotlib.backends import backend_agg
+import numpy as np
 
 # Stroke width as a fraction of the cap height, and the scales (capital height
 # in pixels) read: Tesseract does best with capitals 40-64 pixels tall.
@@ -41,7 +40,8 @@ def ink_image(polylines, cap_height_m, pixels_per_cap=_PIXELS_PER_CAP):
   low = points.min(axis=0) - _BORDER_CAPS * cap_height_m
   high = points.max(axis=0) + _BORDER_CAPS * cap_height_m
   size_px = (high - low) * pixels_per_cap / cap_height_m
-  figure = plt.figure(figsize=(size_px[0] / 100, size_px[1] / 100), dpi=100)
+  figure = figure_lib.Figure(figsize=(size_px[0] / 100, size_px[1] / 100), dpi=100)
+  canvas = backend_agg.FigureCanvasAgg(figure)
   axes = figure.add_axes((0, 0, 1, 1))
   axes.set_axis_off()
   width_pt = _PEN_WIDTH_PER_CAP * pixels_per_cap * 72 / 100
@@ -50,10 +50,8 @@ def ink_image(polylines, cap_height_m, pixels_per_cap=_PIXELS_PER_CAP):
               solid_capstyle="round", solid_joinstyle="round")
   axes.set_xlim(low[0], high[0])
   axes.set_ylim(low[1], high[1])
-  figure.canvas.draw()
-  image = np.asarray(figure.canvas.buffer_rgba())[:, :, 0].copy()
-  plt.close(figure)
-  return image
+  canvas.draw()
+  return np.asarray(canvas.buffer_rgba())[:, :, 0].copy()
 
 
 def available():

@@ -164,3 +164,53 @@ def test_the_step_may_not_change_the_inputs_it_was_given():
 
 def test_an_unfilled_step_is_not_implemented_yet():
   assert exercises.check_dls_step(_not_yet).message == checking.NOT_IMPLEMENTED
+
+
+# -- manipulability -----------------------------------------------------------------
+
+def test_the_manipulability_passes():
+  assert exercises.check_manipulability(lambda j: np.sqrt(np.linalg.det(j @ j.T)))
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda j: np.linalg.det(j @ j.T), "that is det(J J^T); the manipulability is its square root"),
+    (lambda j: np.sqrt(abs(np.linalg.det(j.T @ j))), "det(J^T J) is 0 for every arm"),
+    (lambda j: np.linalg.norm(j), "your manipulability is"),
+])
+def test_a_wrong_manipulability_is_told_what_it_computed(wrong, says):
+  verdict = exercises.check_manipulability(wrong)
+  assert not verdict and says in verdict.message, verdict.message
+
+
+def test_an_unfilled_manipulability_is_not_implemented_yet():
+  assert exercises.check_manipulability(_not_yet).message == checking.NOT_IMPLEMENTED
+
+
+# -- a grid letter ------------------------------------------------------------------
+
+def test_the_grid_fonts_own_strokes_pass():
+  assert exercises.check_grid_letter("A", ["M 0 0 L 2 6 L 4 0", "M 0.67 2 L 3.33 2"])
+
+
+@pytest.mark.parametrize("strokes, says", [
+    (["M 0 0 L 2 6 L 4 0"], "your A has 1 strokes, the grid font's has 2"),
+    (["M 4 0 L 2 6 L 0 0", "M 0.67 2 L 3.33 2"], "stroke 1 runs backwards"),
+    (["M 0.67 2 L 3.33 2", "M 0 0 L 2 6 L 4 0"], "(strokes come in writing order)"),
+    (["M 0 0 L 2 5 L 4 0", "M 0.67 2 L 3.33 2"], "stroke 1 goes from [0, 0] to [4, 0]"),
+    ("M 0 0 L 2 6 L 4 0", "give a list of SVG path strings"),
+    (["M 0 0 L a b", "M 0.67 2 L 3.33 2"], "does not parse"),
+])
+def test_a_wrong_letter_is_told_which_stroke_is_wrong(strokes, says):
+  verdict = exercises.check_grid_letter("A", strokes)
+  assert not verdict and says in verdict.message, verdict.message
+
+
+def test_the_letter_may_come_from_a_function_and_an_unfilled_one_is_not_implemented_yet():
+  assert exercises.check_grid_letter("A", lambda: ["M 0 0 L 2 6 L 4 0", "M 0.67 2 L 3.33 2"])
+  assert exercises.check_grid_letter("A", _not_yet).message == checking.NOT_IMPLEMENTED
+  assert "give a list" in exercises.check_grid_letter("A", lambda: None).message
+
+
+def test_a_character_the_grid_font_lacks_is_said_so():
+  verdict = exercises.check_grid_letter("\u00e9", ["M 0 0 L 1 1"])
+  assert not verdict and "not in the grid font" in verdict.message
