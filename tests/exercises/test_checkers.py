@@ -214,3 +214,34 @@ def test_the_letter_may_come_from_a_function_and_an_unfilled_one_is_not_implemen
 def test_a_character_the_grid_font_lacks_is_said_so():
   verdict = exercises.check_grid_letter("\u00e9", ["M 0 0 L 1 1"])
   assert not verdict and "not in the grid font" in verdict.message
+
+
+# -- the pen-up hop -----------------------------------------------------------------
+
+def _hop(start, end, lift_m):
+  up = start + [0.0, 0.0, lift_m]
+  return [start, up, end + [0.0, 0.0, lift_m], end]
+
+
+def test_a_lift_travel_descend_hop_passes():
+  assert exercises.check_pen_hop(_hop)
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda s, e, h: [s, e], "moves across from waypoint 0 to 1 at 0.0 mm above the paper"),
+    (lambda s, e, h: [s, s + [0, 0, h / 2], e + [0, 0, h / 2], e], "under the"),
+    (lambda s, e, h: [s, (s + e) / 2 + [0, 0, h], e], "moves across from waypoint 0 to 1"),
+    (lambda s, e, h: [s + [0, 0, h], e + [0, 0, h], e], "does not start where the stroke ended"),
+    (lambda s, e, h: [s, s + [0, 0, h], e + [0, 0, h]], "does not end where the next stroke"),
+    (lambda s, e, h: [s, s - [0, 0, 0.001], s + [0, 0, h], e + [0, 0, h], e], "into the paper"),
+    (lambda s, e, h: None, "returned None"),
+    (lambda s, e, h: 5, "should be a list of (x, y, z) waypoints, got 5"),
+    (lambda s, e, h: [[0, 0], [1, 1]], "has shape (2, 2), expected (2, 3)"),
+])
+def test_a_wrong_hop_is_told_what_the_pen_would_do(wrong, says):
+  verdict = exercises.check_pen_hop(lambda s, e, h: wrong(np.asarray(s), np.asarray(e), h))
+  assert not verdict and says in verdict.message, verdict.message
+
+
+def test_an_unfilled_hop_is_not_implemented_yet():
+  assert exercises.check_pen_hop(_not_yet).message == checking.NOT_IMPLEMENTED
