@@ -21,7 +21,6 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 import psutil
@@ -29,7 +28,6 @@ import tqdm
 
 from robowriter_dmc.grading import export
 from robowriter_dmc.grading import gallery
-from robowriter_dmc.grading import roster as roster_lib
 from robowriter_dmc.grading import summary as summary_lib
 
 DEFAULT_ROW_TIMEOUT_S = 600.0
@@ -127,9 +125,7 @@ def _publish_row(row, outcome, out_dir):
                   passed=status == "passed", error=outcome["error"], wall_s=outcome["wall_s"],
                   checks=report.get("checks", []), files=files, report=report, spec=row.spec())
   export.save_json(result, os.path.join(work_dir, ROW_FILE))
-  umask = os.umask(0)
-  os.umask(umask)
-  os.chmod(work_dir, 0o777 & ~umask)  # mkdtemp makes it private
+  export.make_public(work_dir, 0o777)  # mkdtemp makes it private
   final = os.path.join(out_dir, row.id)
   if os.path.exists(final):
     shutil.rmtree(final)
@@ -265,7 +261,6 @@ class _DaskRows:
       self._client = distributed.Client(address, timeout=10)
     except (OSError, TimeoutError, ValueError) as error:
       raise ValueError(f"cannot reach the Dask scheduler at {address!r}: {error}") from error
-    self._lock = threading.Lock()
 
   def run(self, rows, out_dir, row_timeout_s, video):
     futures = {self._client.submit(run_row_remotely, row, row_timeout_s, video, pure=False,

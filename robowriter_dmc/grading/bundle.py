@@ -92,9 +92,10 @@ def write(env, task_name, out_dir, policy=None, *, report_extra=None,
   else:
     run = runner.run_episode(env, policy, progress=progress)
   figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  ink = render.InkTrail(env.task.surface)  # one for every picture: made once from the record
   for number, camera in enumerate(cameras):
     path = f"{stem}.png" if number == 0 else f"{stem}_{camera}.png"
-    export.save_image(render.render_task(env, camera, *image_size), path)
+    export.save_image(render.render_task(env, camera, *image_size, ink=ink), path)
     written.insert(number, path)
   export.plot_paper(env.task, stem + "_paper.png")
   joints.plot(env.task, stem + "_joints.png",

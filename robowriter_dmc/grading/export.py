@@ -15,6 +15,13 @@ from matplotlib import patches
 import numpy as np
 
 
+def make_public(path, mode):
+  """Gives `path` the permissions `mode` less the umask, as a plain open or mkdir would."""
+  umask = os.umask(0)
+  os.umask(umask)
+  os.chmod(path, mode & ~umask)
+
+
 @contextlib.contextmanager
 def atomic_path(path):
   """Yields a temporary path; on success it is renamed to `path`, on error removed."""
@@ -25,9 +32,7 @@ def atomic_path(path):
   os.close(handle)
   try:
     yield temporary
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes it private
+    make_public(temporary, 0o666)  # mkstemp makes it private
     os.replace(temporary, path)
   except BaseException:
     if os.path.exists(temporary):
