@@ -68,7 +68,7 @@ class _Replay:
     self.task, self.steps = task, 0
 
   def inked_since(self, step):
-    tip, inked = self.task.inked_since(step)
+    tip, inked = self.task.inked_since(step)[:2]
     keep = max(0, self.steps - step)
     return tip[:keep], inked[:keep]
 

@@ -61,7 +61,7 @@ class InkTrail:
 
   def update(self, task):
     """Takes in the tip samples `task` recorded since the last update."""
-    tip, inked = task.inked_since(self._step)
+    tip, inked = task.inked_since(self._step)[:2]
     self._step += len(tip)
     for point, touching in zip(tip, inked):
       if touching:

@@ -110,7 +110,7 @@ def test_a_frame_drawn_from_the_trail_equals_one_drawn_from_scratch(written_env)
     shown = 0
 
     def inked_since(self, step):
-      tip, inked = env.task.inked_since(step)
+      tip, inked = env.task.inked_since(step)[:2]
       keep = max(0, self.shown - step)
       return tip[:keep], inked[:keep]
 

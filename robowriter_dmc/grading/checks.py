@@ -139,8 +139,7 @@ def _longest_drag(task, record):
   and up: only the sideways part of a pen-up inked run counts.
   """
   tip = record["tip"]
-  dragging = (ink_lib.inked(tip, record["surface_distance"], task.sheet_bounds) &
-              (record["pen_down"] < 0.5))
+  dragging = (record["ink_width"] > 0) & (record["pen_down"] < 0.5)
   edges = np.flatnonzero(np.diff(np.concatenate([[0], dragging.astype(int), [0]])))
   longest = 0.0
   for start, stop in zip(edges[::2], edges[1::2]):

@@ -1,12 +1,17 @@
 """What the simulated pen tip did: a per-step record, and the ink it left.
 
-Ink is honest: a point is inked only where the simulated tip was within
-`CONTACT_M` of the surface, whatever the plan said.
+Ink is honest: the task records, every step, the width of ink the tip left
+there (0 for none) from where the simulated tip really was, whatever the
+plan said. Without contact, a pen inks where its tip is within `CONTACT_M`
+of the sheet's surface (`inked`); the ink's polylines and widths are then
+the record's runs of nonzero width (`ink_runs`).
 """
 
 import numpy as np
 
 CONTACT_M = 1e-3
+# A ballpoint's line, metres.
+PEN_LINE_WIDTH_M = 5e-4
 _INITIAL_CAPACITY = 4096
 
 
@@ -15,12 +20,16 @@ class TipRecorder:
 
   Fields: time (s), tip (m, world), target (m, the planned tip position),
   pen_down (the plan's flag), move (index of the plan's move under way),
-  surface_distance (m, signed, pen side positive), pen_axis (unit vector
-  from flange to tip), joint_pos (rad), joint_vel (rad/s).
+  surface_distance (m, signed, pen side positive, to the surface where it
+  really is), pen_axis (unit vector from flange to tip), joint_pos (rad),
+  joint_vel (rad/s), ink_width (m, the ink left there; 0 for none), press
+  (m, how far the pen's tip is pressed in: a brush's depth, a sprung nib's
+  travel), pen_force (N, the contact's normal force on the nib; 0 without
+  contact).
   """
 
   _WIDTHS = dict(time=1, tip=3, target=3, pen_down=1, move=1, surface_distance=1, pen_axis=3,
-                 joint_pos=6, joint_vel=6)
+                 joint_pos=6, joint_vel=6, ink_width=1, press=1, pen_force=1)
 
   def __init__(self):
     self.clear()
@@ -32,7 +41,7 @@ class TipRecorder:
     self._columns = [self._data[k] for k in self._WIDTHS]
 
   def append(self, time, tip, target, pen_down, move, surface_distance, pen_axis, joint_pos,
-             joint_vel):
+             joint_vel, ink_width=0.0, press=0.0, pen_force=0.0):
     """Records one step (the fields above, in that order)."""
     if self._size == self._capacity:
       self._data = {k: np.concatenate([v, np.zeros_like(v)]) for k, v in self._data.items()}
@@ -40,7 +49,8 @@ class TipRecorder:
       self._capacity *= 2
     row = self._size
     for column, value in zip(self._columns, (time, tip, target, pen_down, move, surface_distance,
-                                             pen_axis, joint_pos, joint_vel)):
+                                             pen_axis, joint_pos, joint_vel, ink_width, press,
+                                             pen_force)):
       column[row] = value
     self._size = row + 1
 
@@ -62,7 +72,11 @@ class TipRecorder:
 
 
 def inked(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
-  """(N,) whether each tip sample left ink: within `contact_m` of the surface, over the sheet."""
+  """(N,) whether each tip sample is on the sheet: within `contact_m` of the surface, over it.
+
+  `sheet_bounds` (x_min, y_min, x_max, y_max) are in the sheet's frame, as
+  are the tips' x and y here.
+  """
   tip = np.asarray(tip)
   x_min, y_min, x_max, y_max = sheet_bounds
   return ((np.abs(np.asarray(surface_distance)) <= contact_m) &
@@ -70,21 +84,22 @@ def inked(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
           (tip[:, 1] >= y_min) & (tip[:, 1] <= y_max))
 
 
-def ink_polylines(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
-  """Splits a tip trace into the runs that touched the sheet.
+def ink_runs(ink_width):
+  """(start, stop) index pairs of the continuous runs of nonzero `ink_width`, in order."""
+  touching = np.asarray(ink_width) > 0
+  edges = np.flatnonzero(np.diff(np.concatenate([[0], touching.astype(int), [0]])))
+  return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
+def ink_polylines(tip, ink_width):
+  """Splits a tip trace into the runs that left ink.
 
   Args:
     tip: (N, 3) tip positions in time order.
-    surface_distance: (N,) their signed distances to the surface, metres.
-    sheet_bounds: (x_min, y_min, x_max, y_max) of the material that takes
-      ink (the paper, the spherical cap): the surface's equation holds far
-      beyond it, where there is nothing to write on.
-    contact_m: largest |distance| that still leaves ink.
+    ink_width: (N,) the ink's width at each, metres; 0 where none.
 
   Returns:
     A list of (M, 3) arrays, M >= 1, one per continuous inked run.
   """
   tip = np.asarray(tip)
-  touching = inked(tip, surface_distance, sheet_bounds, contact_m)
-  edges = np.flatnonzero(np.diff(np.concatenate([[0], touching.astype(int), [0]])))
-  return [tip[start:stop] for start, stop in zip(edges[::2], edges[1::2])]
+  return [tip[start:stop] for start, stop in ink_runs(ink_width)]

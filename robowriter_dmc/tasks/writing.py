@@ -212,9 +212,10 @@ class WritingTask(composer.Task):
     self._update_target(data.time)
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
+    ink_width = self._ink_width(tip, distance)
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
     self._recorder.append(data.time, tip, self._target_pos, self._pen_down, self._move_index,
-                          distance, data.site_xmat[kin.site_id, 2::3], q, qd)
+                          distance, data.site_xmat[kin.site_id, 2::3], q, qd, ink_width)
     if fault is not None:
       self._fault, self._done = fault, True
       return
@@ -323,18 +324,24 @@ class WritingTask(composer.Task):
 
   def ink_polylines(self):
     """The inked polylines so far, (N, 3) arrays in the world frame."""
-    record = self._recorder.arrays()
-    return ink_lib.ink_polylines(record["tip"], record["surface_distance"], self._sheet_bounds)
+    tip, width = self._recorder.since(0, "tip", "ink_width")
+    return [tip[start:stop].copy() for start, stop in ink_lib.ink_runs(width)]
+
+  def ink_widths(self):
+    """The ink's width along each of `ink_polylines()`, point for point: (N,) arrays, metres."""
+    (width,) = self._recorder.since(0, "ink_width")
+    return [width[start:stop].copy() for start, stop in ink_lib.ink_runs(width)]
 
   def inked_since(self, step):
-    """The tip and whether it inked, for the steps from `step` on.
+    """The tip, whether it inked and the ink's width, for the steps from `step` on.
 
     Returns:
       tip: (K, 3) positions, m, a view valid until the next step.
       inked: (K,) bool, as in `ink_polylines`.
+      width: (K,) the ink's width, m (0 where none), a view as `tip`.
     """
-    tip, distance = self._recorder.since(step, "tip", "surface_distance")
-    return tip, ink_lib.inked(tip, distance, self._sheet_bounds)
+    tip, width = self._recorder.since(step, "tip", "ink_width")
+    return tip, width > 0, width
 
   def plan_polylines(self):
     """The planned pen-down polylines, (N, 3) arrays in the world frame."""
@@ -381,6 +388,14 @@ class WritingTask(composer.Task):
       bad = [j.name for j, v in zip(self._arm.joints, array) if not np.isfinite(v)]
       raise ValueError(f"the action must be finite; got {array.tolist()} (not finite for {bad})")
     return np.clip(array, spec.minimum, spec.maximum)
+
+  def _ink_width(self, tip, distance_m):
+    """The ink the tip leaves this step, m: a pen's line where it touches the sheet, else 0."""
+    x, y = float(tip[0]), float(tip[1])
+    x_min, y_min, x_max, y_max = self._sheet_bounds
+    if abs(distance_m) <= ink_lib.CONTACT_M and x_min <= x <= x_max and y_min <= y <= y_max:
+      return ink_lib.PEN_LINE_WIDTH_M
+    return 0.0
 
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""

@@ -10,15 +10,16 @@ _SHEET = (-1.0, -1.0, 1.0, 1.0)
 def test_ink_only_where_the_tip_touched():
   tip = np.column_stack([np.linspace(0, 0.9, 10), np.zeros(10), np.zeros(10)])
   distance = np.array([0.0, 0.0005, -0.0009, 0.002, 0.0, 0.0, 0.05, 0.0, -0.0011, 0.001])
-  runs = ink.ink_polylines(tip, distance, _SHEET)
+  width = np.where(ink.inked(tip, distance, _SHEET), ink.PEN_LINE_WIDTH_M, 0.0)
+  runs = ink.ink_polylines(tip, width)
   assert [len(r) for r in runs] == [3, 2, 1, 1]
+  assert ink.ink_runs(width) == [(0, 3), (4, 6), (7, 8), (9, 10)]
   np.testing.assert_array_equal(runs[1], tip[4:6])
 
 
 def test_no_ink_off_the_sheet_even_on_the_surface():
   tip = np.array([[0.5, 0.5, 0.0], [1.5, 0.5, 0.0], [0.5, 0.5, 0.0]])
-  runs = ink.ink_polylines(tip, np.zeros(3), _SHEET)
-  assert len(runs) == 2
+  assert ink.inked(tip, np.zeros(3), _SHEET).tolist() == [True, False, True]
 
 
 def test_recorder_grows_and_returns_copies():
