@@ -13,6 +13,7 @@ from dm_control.utils import containers
 from robowriter_dmc import layout as layout_lib
 from robowriter_dmc import plan as plan_lib
 from robowriter_dmc import surfaces
+from robowriter_dmc.physical import offset as offset_lib
 from robowriter_dmc.tasks import environment
 from robowriter_dmc.tasks import options
 from robowriter_dmc.tasks import writing
@@ -107,7 +108,12 @@ _SETTINGS = {
     "height": "cap height in metres (default: as large as fits, at most 0.06)",
     "wrap": "break lines at spaces to fit the area (default False)",
     "damping": "the IK's damped-least-squares lambda (default 0.1)",
+    "surface_offset": "(dx, dy, dz, yaw) in m, m, m, rad: the sheet or sphere lies moved from "
+                      "where the plan assumes, the yaw about the writing area's centre",
+    "surface_jitter": "draw a new surface offset each episode from `random` (default False)",
 }
+# surface_offset's bounds: beyond them the text leaves the sheet or the arm's reach.
+_OFFSET_RANGE = ((0.1, "m"), (0.1, "m"), (0.05, "m"), (0.5, "rad"))
 
 
 def _checked_settings(settings):
@@ -132,11 +138,29 @@ def _checked_settings(settings):
     checked["height_m"] = options.real("height", settings["height"], *_HEIGHT_RANGE_M, unit="m")
   if "wrap" in settings:
     checked["wrap"] = options.flag("wrap", settings["wrap"])
+  if settings.get("surface_offset") is not None:
+    checked["surface_offset"] = _surface_offset(settings["surface_offset"])
+  if "surface_jitter" in settings:
+    checked["surface_jitter"] = options.flag("surface_jitter", settings["surface_jitter"])
+  if checked.get("surface_offset") and checked.get("surface_jitter"):
+    raise ValueError("surface_offset and surface_jitter=True both say where the surface lies; "
+                     "pass one of them")
   if "damping" in settings:
     checked["damping"] = options.real("damping", settings["damping"], *_DAMPING_RANGE)
   checked["timing_params"] = {k: options.timing_param(k, v) for k, v in settings.items()
                               if k in options.TIMING_PARAMS}
   return checked
+
+
+def _surface_offset(value):
+  """`surface_offset` as an `offset.SurfaceOffset`, each component checked."""
+  names = ("dx", "dy", "dz", "yaw")
+  if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 4:
+    raise ValueError(f"surface_offset takes 4 numbers (dx, dy, dz, yaw) in m, m, m, rad, "
+                     f"got {value!r}")
+  return offset_lib.SurfaceOffset(*(
+      options.real(f"surface_offset's {name}", v, -bound, bound, unit=unit)
+      for name, v, (bound, unit) in zip(names, value, _OFFSET_RANGE)))
 
 
 def _build(text, surface, random, time_limit, environment_kwargs, settings):

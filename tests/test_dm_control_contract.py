@@ -37,7 +37,8 @@ _NOT_OURS = [n for n in dir(_suite_test.SuiteTest) if n.startswith("test_visuali
 _RANDOMIZED = [n for n in dir(_suite_test.SuiteTest)
                if n.startswith("test_initial_state_is_randomized")]
 _FIXED_START = ("the course brief fixes the start pose q = [0, -2.32, -1.38, -2.45, 1.57, 0]: "
-                "every episode starts there, so two initial states are identical by design")
+                "every episode starts there, so two initial states are identical by design "
+                "(with surface_jitter=True the surface moves each episode and the test holds)")
 
 
 def _skipped(self):
@@ -58,3 +59,17 @@ def test_the_suite_test_ran_over_our_tasks_only():
   assert _NOT_OURS and all(getattr(TestRobowriterKeepsTheSuiteContract, n) is None
                            for n in _NOT_OURS)
   assert all((robowriter_suite.DOMAIN, t) in suite.NO_REWARD_VIZ for t in robowriter_dmc.ALL_TASKS)
+
+
+def _jittered(load):
+  def jittered_load(domain_name, task_name, task_kwargs=None, **kwargs):
+    return load(domain_name, task_name, dict(task_kwargs or {}, surface_jitter=True), **kwargs)
+  return jittered_load
+
+
+def test_with_surface_jitter_the_initial_state_is_randomized():
+  """The skipped test, unchanged, with the surface drawn anew each episode: then it holds."""
+  for name in _RANDOMIZED:
+    case = _suite_test.SuiteTest(name)
+    with mock.patch.object(suite, "load", _jittered(suite.load)):
+      getattr(case, name)()

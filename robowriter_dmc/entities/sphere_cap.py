@@ -52,5 +52,6 @@ class SphereCap(surface_prop.SurfaceProp):
     vertices, faces = cap_mesh(surface, bounds, thickness_m)
     mesh = self._mjcf_root.asset.add("mesh", name="cap", vertex=vertices.ravel(),
                                      face=faces.ravel())
-    self._mjcf_root.find("body", "sphere_cap").add(
+    self._body = self._mjcf_root.find("body", "sphere_cap")
+    self._body.add(
         "geom", name="cap", type="mesh", mesh=mesh, material="surface")

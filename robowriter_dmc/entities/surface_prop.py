@@ -1,14 +1,27 @@
 """What the desk and the spherical cap share: a material that carries the written surface."""
 
 from dm_control import composer
+import numpy as np
 
 
 class SurfaceProp(composer.Entity):
   """A prop whose top face is the written surface; subclasses build its MJCF in `_build`.
 
   They set `_mjcf_root`, `_material_bounds` ((x_min, y_min, x_max, y_max),
-  metres) and `_thickness_m` (metres under the written face).
+  metres), `_thickness_m` (metres under the written face) and `_body` (the
+  body that carries the surface: moving it moves the surface).
   """
+
+  @property
+  def body(self):
+    """The MJCF body that carries the written surface."""
+    return self._body
+
+  def place(self, physics, offset, pivot_xy):
+    """Moves the surface by `offset` (an `offset.SurfaceOffset`) from where it was built."""
+    built_at = np.zeros(3) if self._body.pos is None else np.asarray(self._body.pos, float)
+    bound = physics.bind(self._body)
+    bound.pos, bound.quat = offset.apply(built_at, pivot_xy), offset.quat
 
   @property
   def material_bounds(self):

@@ -21,7 +21,8 @@ class Table(surface_prop.SurfaceProp):
   def _build(self, height_m, paper_bounds, name="table"):
     self._mjcf_root = mjcf.from_path(assets.xml_path("table.xml"))
     self._mjcf_root.model = name
-    self._mjcf_root.find("body", "table").pos = (0.0, 0.0, height_m)
+    self._body = self._mjcf_root.find("body", "table")
+    self._body.pos = (0.0, 0.0, height_m)
     x_min, y_min, x_max, y_max = paper_bounds
     centre, half = ((x_min + x_max) / 2, (y_min + y_max) / 2), ((x_max - x_min) / 2, (y_max - y_min) / 2)
     paper = self._mjcf_root.find("geom", "paper")

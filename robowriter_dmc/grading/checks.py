@@ -121,11 +121,11 @@ def summary(checks):
 
 
 def _farthest_outside(task):
-  """How far (m) the farthest ink lies outside the writing area; 0 if none does."""
+  """How far (m) the farthest ink lies outside the writing area (on the sheet); 0 if none does."""
   ink = task.ink_polylines()
   if not ink:
     return 0.0
-  xy = np.concatenate(ink)[:, :2]
+  xy = task.to_sheet_frame(np.concatenate(ink))[:, :2]
   area = task.area
   dx = np.maximum(np.maximum(area.x_min_m - xy[:, 0], xy[:, 0] - area.x_max_m), 0.0)
   dy = np.maximum(np.maximum(area.y_min_m - xy[:, 1], xy[:, 1] - area.y_max_m), 0.0)

@@ -43,6 +43,20 @@ def _joint_accel_max(record, mask):
   return float(np.abs(accel[mask[1:]]).max(initial=0.0))
 
 
+# A point of a planned stroke is covered if ink lies this close (the pen's line is 0.5 mm).
+COVERED_M = 5e-4
+
+
+def ink_coverage(expected, ink):
+  """The fraction of the expected strokes' points (0.5 mm apart) with ink within `COVERED_M`."""
+  if not expected:
+    return 1.0
+  points = np.concatenate(expected)
+  if not ink:
+    return 0.0
+  return float(np.mean(distance_to_polylines(points, ink) <= COVERED_M))
+
+
 def _rms_mm(errors_m):
   """RMS in millimetres; 0 for no samples (an episode that ended before writing)."""
   return 1e3 * float(np.sqrt(np.mean(errors_m**2))) if len(errors_m) else 0.0
@@ -58,8 +72,11 @@ def evaluate(task, wall_time_s=None):
   record = task.tip_record()
   pen_down = record["pen_down"] > 0.5
   tip = record["tip"][pen_down]
-  surface_error = np.abs(record["surface_distance"][pen_down])
-  line_error = distance_to_polylines(tip, task.plan_polylines()) if len(tip) else np.zeros(0)
+  distance = record["surface_distance"][pen_down]
+  surface_error = np.abs(distance)
+  # Where the ink belongs: the plan carried with the surface (the plan itself if it has not moved).
+  expected = task.expected_polylines()
+  line_error = distance_to_polylines(tip, expected) if len(tip) else np.zeros(0)
   ink = task.ink_polylines()
   ink_points = np.concatenate(ink) if ink else np.zeros((0, 3))
   sim_time = float(record["time"][-1]) if len(record["time"]) else 0.0
@@ -72,6 +89,10 @@ def evaluate(task, wall_time_s=None):
       "steps": int(len(record["time"])),
       "pen_down_surface_error_rms_mm": _rms_mm(surface_error),
       "pen_down_surface_error_max_mm": 1e3 * float(surface_error.max(initial=0.0)),
+      "surface_offset": list(task.surface_offset.as_tuple()),
+      "pen_down_above_surface_max_mm": 1e3 * max(0.0, float(distance.max(initial=0.0))),
+      "pen_down_below_surface_max_mm": 1e3 * max(0.0, -float(distance.min(initial=0.0))),
+      "ink_coverage": ink_coverage(expected, ink),
       "pen_down_line_error_rms_mm": _rms_mm(line_error),
       "pen_down_line_error_max_mm": 1e3 * float(line_error.max(initial=0.0)),
       "joint_speed_max_radps": float(np.abs(record["joint_vel"]).max(initial=0.0)),
@@ -81,7 +102,7 @@ def evaluate(task, wall_time_s=None):
       "planned_strokes": len(task.plan_polylines()),
       "ink_length_m": float(sum(geometry.polyline_length(p) for p in ink)),
       "planned_length_m": float(sum(geometry.polyline_length(p) for p in task.plan_polylines())),
-      "ink_inside_area": bool(task.area.contains(ink_points[:, :2]).all()),
+      "ink_inside_area": bool(task.area.contains(task.to_sheet_frame(ink_points)[:, :2]).all()),
       "ink_min_base_distance_m": (float(np.linalg.norm(ink_points[:, :2], axis=1).min())
                                   if len(ink_points) else None),
       "end_pose_error_rad": float(np.abs(record["joint_pos"][-1] - ur5e.START_POSE).max())

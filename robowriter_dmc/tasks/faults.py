@@ -73,6 +73,7 @@ class FaultWatch:
                qpos_index):
     model = physics.model.ptr
     self._surface = surface
+    self._to_material = None
     self._bounds = material_bounds
     self._thickness_m = thickness_m
     self._geom_ids = np.asarray(physics.bind(arm_geoms).element_id)
@@ -100,6 +101,16 @@ class FaultWatch:
     for pose in rest_poses:
       self._touching_by_design |= set(self._contacts(pose, tolerance_m=-np.inf))
     self.reset()
+
+  def move_surface(self, surface, to_material_frame=None):
+    """The surface has moved: `surface` is where it is now.
+
+    Args:
+      surface: the moved `Surface`.
+      to_material_frame: function (N, 3) world points -> the same points in
+        the frame the material bounds were given in; None for the world's.
+    """
+    self._surface, self._to_material = surface, to_material_frame
 
   def reset(self):
     self._steps = 0
@@ -131,6 +142,8 @@ class FaultWatch:
     return self._body_fault(data, time_s) or self._self_collision(data, time_s)
 
   def _over_material(self, points, clearance_m=0.0):
+    if self._to_material is not None:
+      points = self._to_material(points)
     x_min, y_min, x_max, y_max = self._bounds
     return ((points[:, 0] >= x_min) & (points[:, 0] <= x_max) &
             (points[:, 1] >= y_min) & (points[:, 1] <= y_max) &

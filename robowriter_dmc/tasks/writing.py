@@ -33,6 +33,7 @@ from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
 from robowriter_dmc.entities import ur5e
+from robowriter_dmc.physical import offset as offset_lib
 from robowriter_dmc.tasks import controller as controller_lib
 from robowriter_dmc.tasks import episode
 from robowriter_dmc.tasks import faults as faults_lib
@@ -93,6 +94,11 @@ class WritingTask(composer.Task):
       action is a small offset (rad, within +-0.05) on its joint targets;
       "external": the action is the six joint velocities (rad/s, within
       +-pi) and the observations say where the pen should be.
+    surface_offset: an `offset.SurfaceOffset`: the sheet or sphere lies moved
+      from where the plan assumes (None: where it is planned).
+    surface_jitter: draw a new offset each episode from the task's random
+      state, within `offset.PLANE_JITTER` or `offset.SPHERE_JITTER`; the
+      observation `surface_offset` then gives it.
 
   Raises:
     ValueError: for text that cannot be written (empty, unknown characters,
@@ -101,7 +107,7 @@ class WritingTask(composer.Task):
 
   def __init__(self, text, surface, area=None, timing="blended", timing_params=None,
                pen="vertical", lift_m=0.05, damping=0.1, font=None, height_m=None, wrap=False,
-               controller="builtin"):
+               controller="builtin", surface_offset=None, surface_jitter=False):
     if pen not in PEN_MODES:
       raise ValueError(f"pen must be one of {PEN_MODES}, got {pen!r}")
     if controller not in CONTROLLERS:
@@ -111,6 +117,12 @@ class WritingTask(composer.Task):
     policy = plan_lib.make_timing(timing, **(timing_params or {}))
     self._area = area or layout_lib.WritingArea()
     self._surface = surface
+    self._fixed_offset = surface_offset or offset_lib.SurfaceOffset()
+    self._jitter = None
+    if surface_jitter:
+      self._jitter = (offset_lib.PLANE_JITTER if isinstance(surface, surfaces.Plane)
+                      else offset_lib.SPHERE_JITTER)
+    self._offset, self._actual_surface = self._fixed_offset, surface
     self._text = text
     self._layout = layout_lib.layout_text(text, self._area, height_m=height_m, font=font,
                                           wrap=wrap)
@@ -180,6 +192,7 @@ class WritingTask(composer.Task):
     self._arm.configure_joints(physics, ur5e.START_POSE)
     if self._bound_physics is not physics:
       self._bind(physics)
+    self._place_surface(physics, random_state)
     self._recorder.clear()
     self._watch.reset()
     self._done = False
@@ -203,7 +216,7 @@ class WritingTask(composer.Task):
     data = self._data
     kin = self._kinematics
     tip = data.site_xpos[kin.site_id]
-    distance = float(self._surface.signed_distance(tip))
+    distance = float(self._actual_surface.signed_distance(tip))
     fault = self._watch.check(data, distance, tip)
     if fault is not None and fault.kind == "physics_diverged":
       # MuJoCo has reset the state: there is nothing true left to record.
@@ -275,8 +288,26 @@ class WritingTask(composer.Task):
 
   @property
   def surface(self):
-    """The written `Surface`: `project(xy)`, `normal(p)`, `signed_distance(p)`."""
+    """The planned `Surface`: `project(xy)`, `normal(p)`, `signed_distance(p)`."""
     return self._surface
+
+  @property
+  def actual_surface(self):
+    """The `Surface` where it lies this episode: `surface` moved by `surface_offset`."""
+    return self._actual_surface
+
+  @property
+  def surface_offset(self):
+    """This episode's `offset.SurfaceOffset` of the surface from where it is planned."""
+    return self._offset
+
+  def to_sheet_frame(self, points):
+    """(N, 3) world points in the sheet's (or cap's) own frame: where they are on the material."""
+    return self._offset.undo(points, self._area.centre)
+
+  def expected_polylines(self):
+    """The planned pen-down polylines carried with the surface: where the ink belongs, (N, 3)."""
+    return [self._offset.apply(p, self._area.centre) for p in self._plan.pen_down_polylines()]
 
   @property
   def pen_mode(self):
@@ -290,7 +321,8 @@ class WritingTask(composer.Task):
 
   @property
   def sheet_bounds(self):
-    """(x_min, y_min, x_max, y_max) of the paper or cap that takes ink, metres."""
+    """(x_min, y_min, x_max, y_max) of the paper or cap that takes ink, metres, in its own
+    frame (`to_sheet_frame`; the world's while the surface is where it is planned)."""
     return self._sheet_bounds
 
   @property
@@ -389,11 +421,25 @@ class WritingTask(composer.Task):
       raise ValueError(f"the action must be finite; got {array.tolist()} (not finite for {bad})")
     return np.clip(array, spec.minimum, spec.maximum)
 
+  def _place_surface(self, physics, random_state):
+    """Puts the surface where it lies this episode: the fixed offset, or a new draw."""
+    if self._jitter is not None:
+      self._offset = offset_lib.SurfaceOffset.draw(random_state, self._jitter)
+    centre = self._area.centre
+    self._prop.place(physics, self._offset, centre)
+    self._actual_surface = self._offset.moved(self._surface, centre)
+    self._watch.move_surface(self._actual_surface,
+                             self.to_sheet_frame if self._offset.yaw_rad else None)
+
   def _ink_width(self, tip, distance_m):
     """The ink the tip leaves this step, m: a pen's line where it touches the sheet, else 0."""
+    if abs(distance_m) > ink_lib.CONTACT_M:
+      return 0.0
     x, y = float(tip[0]), float(tip[1])
+    if self._offset:
+      x, y, _ = self.to_sheet_frame(tip).tolist()
     x_min, y_min, x_max, y_max = self._sheet_bounds
-    if abs(distance_m) <= ink_lib.CONTACT_M and x_min <= x <= x_max and y_min <= y <= y_max:
+    if x_min <= x <= x_max and y_min <= y <= y_max:
       return ink_lib.PEN_LINE_WIDTH_M
     return 0.0
 
@@ -426,6 +472,8 @@ class WritingTask(composer.Task):
         pen_down=lambda _: np.array([float(self._pen_down)]),
         progress=lambda _: np.array([min(1.0, self._data.time / self._plan.duration_s)]),
     )
+    if self._jitter is not None:  # the episode's draw: reset to reset, the first observation differs
+      items["surface_offset"] = lambda _: np.array(self._offset.as_tuple())
     observables = {}
     for name, function in items.items():
       observables[name] = observable.Generic(function)
