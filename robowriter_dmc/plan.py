@@ -190,6 +190,19 @@ class Plan:
     k = self.move_index(t)
     return k, self.moves[k].at(t - self._starts[k])
 
+  def table(self):
+    """The tabulated samples at every tick of `clock_s`, a dict of arrays (copies).
+
+    Keys: move (index), position (m) and velocity (m/s) of the tip target,
+    cartesian (a path move's tick) and pen_down; (T,) or (T, 3).
+
+    Raises:
+      ValueError: if the plan was made without `clock_s`.
+    """
+    if self._table is None:
+      raise ValueError("the plan was made without clock_s: it has no table")
+    return {k: v.copy() for k, v in self._table.items()}
+
   def pen_down_polylines(self):
     """The planned pen-down paths, one (N, 3) array per stroke."""
     polylines, current = [], []

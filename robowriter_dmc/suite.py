@@ -103,7 +103,8 @@ _SETTINGS = {
     "controller": "'builtin' (the default: the built-in controller writes, the action offsets "
                   "it) or 'external' (the action is the joint velocities)",
     "timing": "the timing policy: 'blended' (look-ahead, the default) or 'minjerk'",
-    "pen": "'vertical' (the default) or 'normal' (along the surface normal)",
+    "pen": "'vertical' (the default), 'normal' (along the surface normal) or 'brush' (a brush "
+           "along the normal, thick and thin strokes)",
     "font": "the Latin font: 'hershey:futural' (the default), 'hershey:NAME' or 'grid'",
     "height": "cap height in metres (default: as large as fits, at most 0.06)",
     "wrap": "break lines at spaces to fit the area (default False)",
@@ -111,7 +112,12 @@ _SETTINGS = {
     "surface_offset": "(dx, dy, dz, yaw) in m, m, m, rad: the sheet or sphere lies moved from "
                       "where the plan assumes, the yaw about the writing area's centre",
     "surface_jitter": "draw a new surface offset each episode from `random` (default False)",
+    "contact": "the sprung nib touches the surface for real and a force controller holds "
+               "pen_force (default False: the kinematic pen)",
+    "pen_force": "the pen force held with contact=True, N (default 1.0)",
 }
+# pen_force's range: the sprung nib's travel holds up to 2 N.
+_PEN_FORCE_RANGE_N = (0.2, 1.8)
 # surface_offset's bounds: beyond them the text leaves the sheet or the arm's reach.
 _OFFSET_RANGE = ((0.1, "m"), (0.1, "m"), (0.05, "m"), (0.5, "rad"))
 
@@ -145,6 +151,13 @@ def _checked_settings(settings):
   if checked.get("surface_offset") and checked.get("surface_jitter"):
     raise ValueError("surface_offset and surface_jitter=True both say where the surface lies; "
                      "pass one of them")
+  if "contact" in settings:
+    checked["contact"] = options.flag("contact", settings["contact"])
+  if "pen_force" in settings:
+    checked["pen_force_n"] = options.real("pen_force", settings["pen_force"], *_PEN_FORCE_RANGE_N,
+                                          unit="N")
+    if not checked.get("contact"):
+      raise ValueError("pen_force is the force held in contact; pass contact=True with it")
   if "damping" in settings:
     checked["damping"] = options.real("damping", settings["damping"], *_DAMPING_RANGE)
   checked["timing_params"] = {k: options.timing_param(k, v) for k, v in settings.items()

@@ -1,18 +1,76 @@
-"""A pen for the flange, from `xml/pen.xml`: axis along the flange z, tip 0.12 m out."""
+"""A pen for the flange, from `xml/pen.xml`: axis along the flange z, tip 0.12 m out.
+
+With `sprung=True` the nib rides on a spring along the pen's axis, as in a
+plotter's pen holder, and collides with the written surface: pressed
+against it, the nib slides in by the force over the spring's stiffness.
+The `tip` site stays where the unpressed nib's end is (the point the IK
+places); the `nib_tip` site moves with the nib (the point that writes).
+"""
 
 from dm_control import composer
 from dm_control import mjcf
 
 from robowriter_dmc import assets
 
+# The sprung nib: the spring's stiffness, its travel, and the nib's damping
+# and inertia (light, but heavy enough for the contact to be stiff at 2 ms steps).
+NIB_STIFFNESS_NPM = 200.0
+NIB_TRAVEL_M = 0.01
+_NIB_DAMPING_NSPM = 3.0
+_NIB_ARMATURE_KG = 0.01
+_NIB_MASS_KG = 0.002
+# Contact bits: the nib collides with the surface's material, and nothing else does.
+NIB_CONTYPE = 2
+# A ballpoint's ball rolls: the contact is frictionless (condim 1). With the
+# paper's friction (0.2 and more) the soft tangential constraint sets up a
+# stick-slip chatter at about 40 Hz that lifts the nib off a quarter of the time.
+CONTACT_SOLREF = (0.006, 1.0)
+CONTACT_SOLIMP = (0.99, 0.99, 0.001)
+CONTACT_CONDIM = 1
+
 
 class Pen(composer.Entity):
-  """A pen whose `tip` site is the point that writes."""
+  """A pen whose `tip` site is the point that writes (the unpressed nib's end if sprung).
 
-  def _build(self, name="pen"):
+  Args:
+    sprung: put the nib on a spring that collides with the surface.
+  """
+
+  def _build(self, name="pen", sprung=False):
     self._mjcf_root = mjcf.from_path(assets.xml_path("pen.xml"))
     self._mjcf_root.model = name
     self._tip = self._mjcf_root.find("site", "tip")
+    self._nib_tip = self._tip
+    self._nib_joint = None
+    self._nib = self._mjcf_root.find("geom", "nib")
+    if sprung:
+      self._build_sprung_nib()
+
+  def _build_sprung_nib(self):
+    pen = self._mjcf_root.find("body", "pen")
+    # The barrel ends short of the nib's full travel, so a pressed pen keeps it clear.
+    barrel = self._mjcf_root.find("geom", "barrel")
+    barrel.size, barrel.pos = (barrel.size[0], 0.0375), (0.0, 0.0, 0.0575)
+    nib_body = pen.add("body", name="nib", gravcomp=1)
+    nib_body.add("inertial", mass=_NIB_MASS_KG, pos=(0, 0, 0.115), diaginertia=(1e-7,) * 3)
+    # qpos > 0: the nib pushed in, toward the flange.
+    self._nib_joint = nib_body.add(
+        "joint", name="nib_travel", type="slide", axis=(0, 0, -1), range=(0.0, NIB_TRAVEL_M),
+        limited=True, stiffness=NIB_STIFFNESS_NPM, springref=0.0, damping=_NIB_DAMPING_NSPM,
+        armature=_NIB_ARMATURE_KG)
+    old = self._nib
+    size, fromto, material = old.size, old.fromto, old.material
+    old.remove()
+    nib_body.add("geom", name="nib", type="capsule", size=size, fromto=fromto,
+                 material=material)
+    # The ball that touches: a sphere at the nib's end (a capsule's long box meets more
+    # of a heightfield's prisms, and the contact hops between them).
+    self._nib = nib_body.add("geom", name="nib_ball", type="sphere", size=size,
+                             pos=fromto[3:], contype=NIB_CONTYPE, conaffinity=0,
+                             solref=CONTACT_SOLREF, solimp=CONTACT_SOLIMP,
+                             condim=CONTACT_CONDIM, group=3)
+    self._nib_tip = nib_body.add("site", name="nib_tip", pos=self._tip.pos, size=(0.002,),
+                                 rgba=(1, 0, 0, 1), group=5)
 
   @property
   def mjcf_model(self):
@@ -20,4 +78,19 @@ class Pen(composer.Entity):
 
   @property
   def tip_site(self):
+    """Where the unpressed nib's end is: the point the plan and the IK place."""
     return self._tip
+
+  @property
+  def nib_tip_site(self):
+    """The nib's end, where it touches: `tip_site` unless the nib is sprung."""
+    return self._nib_tip
+
+  @property
+  def nib_geom(self):
+    return self._nib
+
+  @property
+  def nib_joint(self):
+    """The nib's slide joint (qpos: how far it is pushed in, m), or None if not sprung."""
+    return self._nib_joint

@@ -3,6 +3,7 @@
 from dm_control import mjcf
 
 from robowriter_dmc import assets
+from robowriter_dmc.entities import pen
 from robowriter_dmc.entities import surface_prop
 
 
@@ -16,9 +17,10 @@ class Table(surface_prop.SurfaceProp):
   Args:
     height_m: height of the paper's top face, metres.
     paper_bounds: (x_min, y_min, x_max, y_max) of the paper, metres.
+    contact: the paper collides with a sprung nib (`pen.NIB_CONTYPE`).
   """
 
-  def _build(self, height_m, paper_bounds, name="table"):
+  def _build(self, height_m, paper_bounds, contact=False, name="table"):
     self._mjcf_root = mjcf.from_path(assets.xml_path("table.xml"))
     self._mjcf_root.model = name
     self._body = self._mjcf_root.find("body", "table")
@@ -31,6 +33,10 @@ class Table(surface_prop.SurfaceProp):
     top = self._mjcf_root.find("geom", "top")
     top.pos = (*centre, top.pos[2])
     top.size = (half[0] + _DESK_BORDER_M, half[1] + _DESK_BORDER_M, top.size[2])
+    if contact:  # the desk too, in case a pen pressed hard gets through the thin paper
+      for geom in (paper, top):
+        geom.set_attributes(contype=0, conaffinity=pen.NIB_CONTYPE, solref=pen.CONTACT_SOLREF,
+                            solimp=pen.CONTACT_SOLIMP, condim=pen.CONTACT_CONDIM)
     b = _DESK_BORDER_M
     self._material_bounds = (x_min - b, y_min - b, x_max + b, y_max + b)
     self._thickness_m = 2 * (top.size[2] + paper.size[2])

@@ -74,6 +74,11 @@ def evaluate(task, wall_time_s=None):
   tip = record["tip"][pen_down]
   distance = record["surface_distance"][pen_down]
   surface_error = np.abs(distance)
+  if task.pen_mode == "brush":
+    # A brush is pressed in by design: only lifting off is an error, and the line is
+    # where its tip meets the surface.
+    surface_error = np.maximum(distance, 0.0)
+    tip = tip - distance[:, None] * task.actual_surface.normal(tip)
   # Where the ink belongs: the plan carried with the surface (the plan itself if it has not moved).
   expected = task.expected_polylines()
   line_error = distance_to_polylines(tip, expected) if len(tip) else np.zeros(0)

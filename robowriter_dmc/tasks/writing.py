@@ -33,7 +33,10 @@ from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
 from robowriter_dmc.entities import ur5e
+from robowriter_dmc.physical import brush as brush_lib
+from robowriter_dmc.physical import force as force_lib
 from robowriter_dmc.physical import offset as offset_lib
+from robowriter_dmc.tasks import contact as contact_lib
 from robowriter_dmc.tasks import controller as controller_lib
 from robowriter_dmc.tasks import episode
 from robowriter_dmc.tasks import faults as faults_lib
@@ -41,7 +44,7 @@ from robowriter_dmc.tasks import ink as ink_lib
 from robowriter_dmc.tasks import pen_kinematics
 
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
-PEN_MODES = episode.PEN_MODES
+PEN_MODES = (*episode.PEN_MODES, "brush")
 CONTROLLERS = ("builtin", "external")
 # The UR5e's joint speed limit: the external mode's action bound.
 MAX_JOINT_SPEED_RADPS = np.pi
@@ -84,7 +87,9 @@ class WritingTask(composer.Task):
     timing_params: its parameters by short name (`pen_speed`, `pen_accel`,
       `travel_speed`, ...; see `lookahead.BlendedTiming`).
     pen: "vertical" (the brief's) or "normal": the pen axis along the
-      surface normal.
+      surface normal; or "brush": a brush held along the normal, pressed
+      deeper and shallower along each stroke (`brush.BrushProfile`), whose
+      ink's width follows the depth it reached (`brush.width_from_depth`).
     lift_m: pen-up height above the surface, metres.
     damping: damped-least-squares lambda of the IK.
     font: the Latin font, see `glyphs.font_names()`; the default if None.
@@ -99,6 +104,11 @@ class WritingTask(composer.Task):
     surface_jitter: draw a new offset each episode from the task's random
       state, within `offset.PLANE_JITTER` or `offset.SPHERE_JITTER`; the
       observation `surface_offset` then gives it.
+    contact: the pen's nib is sprung and touches the surface for real; a
+      force controller holds `pen_force_n` while writing, and ink comes
+      from the contact (`contact.NibContact`). The observation `pen_force`
+      gives the force.
+    pen_force_n: the pen force to hold in the contact mode, N.
 
   Raises:
     ValueError: for text that cannot be written (empty, unknown characters,
@@ -107,12 +117,14 @@ class WritingTask(composer.Task):
 
   def __init__(self, text, surface, area=None, timing="blended", timing_params=None,
                pen="vertical", lift_m=0.05, damping=0.1, font=None, height_m=None, wrap=False,
-               controller="builtin", surface_offset=None, surface_jitter=False):
+               controller="builtin", surface_offset=None, surface_jitter=False, contact=False,
+               pen_force_n=1.0):
     if pen not in PEN_MODES:
       raise ValueError(f"pen must be one of {PEN_MODES}, got {pen!r}")
     if controller not in CONTROLLERS:
       raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
     self._pen_mode = pen
+    self._axis_mode = "normal" if pen == "brush" else pen
     self._external = controller == "external"
     policy = plan_lib.make_timing(timing, **(timing_params or {}))
     self._area = area or layout_lib.WritingArea()
@@ -130,16 +142,18 @@ class WritingTask(composer.Task):
 
     self._arena = arena_lib.WritingArena()
     self._arm = ur5e.UR5e()
-    self._pen = pen_lib.Pen()
+    self._contact_mode, self._pen_force_n = contact, pen_force_n
+    self._contact = None
+    self._pen = pen_lib.Pen(sprung=contact)
     self._arm.attach(self._pen)
     self._arena.attach(self._arm)
     b = _SHEET_BORDER_M
     self._sheet_bounds = (self._area.x_min_m - b, self._area.y_min_m - b,
                           self._area.x_max_m + b, self._area.y_max_m + b)
     if isinstance(surface, surfaces.Plane):
-      self._prop = table.Table(surface.height_m, self._sheet_bounds)
+      self._prop = table.Table(surface.height_m, self._sheet_bounds, contact=contact)
     else:
-      self._prop = sphere_cap.SphereCap(surface, self._sheet_bounds)
+      self._prop = sphere_cap.SphereCap(surface, self._sheet_bounds, contact=contact)
     self._arena.attach(self._prop)
     self.set_timesteps(control_timestep=CONTROL_TIMESTEP_S, physics_timestep=CONTROL_TIMESTEP_S)
     limit = ACTION_OFFSET_LIMIT_RAD if not self._external else MAX_JOINT_SPEED_RADPS
@@ -151,8 +165,16 @@ class WritingTask(composer.Task):
     # Building it here reports unreachable text before any episode runs.
     scratch = mjcf.Physics.from_mjcf_model(self._arena.mjcf_model)
     self._kinematics = pen_kinematics.PenKinematics(scratch, self._arm.joints, self._pen.tip_site)
-    self._plan = episode.plan_episode(self._layout, surface, pen, policy, self._kinematics.at,
-                                      lift_m=lift_m, clock_s=CONTROL_TIMESTEP_S)
+    self._plan = episode.plan_episode(self._layout, surface, self._axis_mode, policy,
+                                      self._kinematics.at, lift_m=lift_m,
+                                      clock_s=CONTROL_TIMESTEP_S)
+    self._brush_depth = None
+    if pen == "brush":
+      if contact:
+        raise ValueError("pen='brush' is a kinematic brush: it takes contact=False")
+      ticks = self._plan.table()
+      self._brush_depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
+                                                ticks["pen_down"] & ticks["cartesian"], surface)
     self._bound_physics = None
     self._recorder = ink_lib.TipRecorder()
     self._sample = None
@@ -195,6 +217,8 @@ class WritingTask(composer.Task):
     self._place_surface(physics, random_state)
     self._recorder.clear()
     self._watch.reset()
+    if self._contact is not None:
+      self._contact.reset()
     self._done = False
     self._fault = None
     self._update_target(0.0)
@@ -206,7 +230,12 @@ class WritingTask(composer.Task):
     if self._external:
       ctrl = controller_lib.servo_targets(q, action, self._step_and_lead_s)
     else:
-      joint_vel = self._controller.joint_velocity(self._model, data, self._sample)
+      sample = self._sample
+      if self._contact is not None:
+        sample = self._contact.press(sample)
+      elif self._brush_depth is not None:
+        sample = self._brushed(sample)
+      joint_vel = self._controller.joint_velocity(self._model, data, sample)
       ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s)
       if action.any():
         ctrl += action
@@ -215,7 +244,7 @@ class WritingTask(composer.Task):
   def after_step(self, physics, random_state):
     data = self._data
     kin = self._kinematics
-    tip = data.site_xpos[kin.site_id]
+    tip = data.site_xpos[self._tip_site_id]
     distance = float(self._actual_surface.signed_distance(tip))
     fault = self._watch.check(data, distance, tip)
     if fault is not None and fault.kind == "physics_diverged":
@@ -225,10 +254,18 @@ class WritingTask(composer.Task):
     self._update_target(data.time)
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
-    ink_width = self._ink_width(tip, distance)
+    if self._brush_depth is not None:
+      press, force = max(0.0, -distance), 0.0
+      ink_width = self._ink_width(tip, distance, float(brush_lib.width_from_depth(press)))
+    elif self._contact is None:
+      ink_width, press, force = self._ink_width(tip, distance), 0.0, 0.0
+    else:
+      force, press = self._contact.read(), self._contact.travel_m
+      ink_width = self._ink_width(tip, 0.0) if force > force_lib.TOUCH_FORCE_N else 0.0
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
     self._recorder.append(data.time, tip, self._target_pos, self._pen_down, self._move_index,
-                          distance, data.site_xmat[kin.site_id, 2::3], q, qd, ink_width)
+                          distance, data.site_xmat[kin.site_id, 2::3], q, qd, ink_width, press,
+                          force)
     if fault is not None:
       self._fault, self._done = fault, True
       return
@@ -238,7 +275,7 @@ class WritingTask(composer.Task):
 
   def get_reward(self, physics):
     """1 within 1 mm of the target, a Gaussian tail beyond: 0.1 at 6 mm, 1e-4 at 15 mm."""
-    tip = self._data.site_xpos[self._kinematics.site_id]
+    tip = self._data.site_xpos[self._tip_site_id]
     (x, y, z), (tx, ty, tz) = tip.tolist(), self._target_pos.tolist()
     return tracking_reward(math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2))
 
@@ -311,7 +348,7 @@ class WritingTask(composer.Task):
 
   @property
   def pen_mode(self):
-    """"vertical" or "normal": how the pen axis is held while writing."""
+    """"vertical", "normal" or "brush": the tool, and how its axis is held while writing."""
     return self._pen_mode
 
   @property
@@ -355,8 +392,8 @@ class WritingTask(composer.Task):
     return self._recorder.arrays()
 
   def ink_polylines(self):
-    """The inked polylines so far, (N, 3) arrays in the world frame."""
-    tip, width = self._recorder.since(0, "tip", "ink_width")
+    """The inked polylines so far, (N, 3) arrays in the world frame, on the surface."""
+    tip, width = self._inked_points(0)
     return [tip[start:stop].copy() for start, stop in ink_lib.ink_runs(width)]
 
   def ink_widths(self):
@@ -372,8 +409,15 @@ class WritingTask(composer.Task):
       inked: (K,) bool, as in `ink_polylines`.
       width: (K,) the ink's width, m (0 where none), a view as `tip`.
     """
-    tip, width = self._recorder.since(step, "tip", "ink_width")
+    tip, width = self._inked_points(step)
     return tip, width > 0, width
+
+  def _inked_points(self, step):
+    """The tip (for a brush: where it meets the surface) and the ink's width, from `step` on."""
+    if self._brush_depth is None:
+      return self._recorder.since(step, "tip", "ink_width")
+    tip, width, distance = self._recorder.since(step, "tip", "ink_width", "surface_distance")
+    return tip - distance[:, None] * self._actual_surface.normal(tip), width
 
   def plan_polylines(self):
     """The planned pen-down polylines, (N, 3) arrays in the world frame."""
@@ -396,6 +440,10 @@ class WritingTask(composer.Task):
         physics, [*arm, *pen_body], self._surface,
         self._prop.material_bounds, self._prop.thickness_m, (ur5e.START_POSE, ik_lib.REST_POSE),
         self._kinematics.qpos_index)
+    self._tip_site_id = int(physics.bind(self._pen.nib_tip_site).element_id)
+    if self._contact_mode:
+      self._contact = contact_lib.NibContact(physics, self._pen, self._surface, self._pen_force_n,
+                                             CONTROL_TIMESTEP_S)
     self._model = physics.model.ptr
     self._data = physics.data.ptr
     self._bound_physics = physics
@@ -431,21 +479,35 @@ class WritingTask(composer.Task):
     self._watch.move_surface(self._actual_surface,
                              self.to_sheet_frame if self._offset.yaw_rad else None)
 
-  def _ink_width(self, tip, distance_m):
-    """The ink the tip leaves this step, m: a pen's line where it touches the sheet, else 0."""
-    if abs(distance_m) > ink_lib.CONTACT_M:
+  def _brushed(self, sample):
+    """The plan's `sample` with the brush pressed its planned depth along the normal."""
+    tick = int(round(self._data.time / CONTROL_TIMESTEP_S))
+    if sample.tip_pos is None or tick >= len(self._brush_depth) or not self._brush_depth[tick]:
+      return sample
+    normal = self._surface.normal(sample.tip_pos)[0]
+    return plan_lib.PlanSample(pen_down=sample.pen_down,
+                               tip_pos=sample.tip_pos - self._brush_depth[tick] * normal,
+                               tip_vel=sample.tip_vel)
+
+  def _ink_width(self, tip, distance_m, width_m=ink_lib.PEN_LINE_WIDTH_M):
+    """The ink the tip leaves this step, m: `width_m` where it touches the sheet, else 0.
+
+    Touching: within `ink.CONTACT_M` of the surface, or for the brush, anywhere into it.
+    """
+    if distance_m > ink_lib.CONTACT_M or (distance_m < -ink_lib.CONTACT_M and
+                                          self._brush_depth is None):
       return 0.0
     x, y = float(tip[0]), float(tip[1])
     if self._offset:
       x, y, _ = self.to_sheet_frame(tip).tolist()
     x_min, y_min, x_max, y_max = self._sheet_bounds
     if x_min <= x <= x_max and y_min <= y <= y_max:
-      return ink_lib.PEN_LINE_WIDTH_M
+      return width_m
     return 0.0
 
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
-    return episode.pen_axes(self._pen_mode, self._surface, target)
+    return episode.pen_axes(self._axis_mode, self._surface, target)
 
   def _update_target(self, t):
     """Samples the plan at t: the controller's input and the observed target."""
@@ -465,13 +527,15 @@ class WritingTask(composer.Task):
     items = dict(
         joint_pos=lambda _: self._data.qpos[self._kinematics.qpos_index].copy(),
         joint_vel=lambda _: self._data.qvel[self._kinematics.dof_index].copy(),
-        pen_tip_pos=lambda _: self._data.site_xpos[self._kinematics.site_id].copy(),
+        pen_tip_pos=lambda _: self._data.site_xpos[self._tip_site_id].copy(),
         pen_target_pos=lambda _: np.array(self._target_pos),
         pen_target_vel=lambda _: np.array(self._target_vel),
         pen_target_axis=lambda _: np.array(self._target_axis),
         pen_down=lambda _: np.array([float(self._pen_down)]),
         progress=lambda _: np.array([min(1.0, self._data.time / self._plan.duration_s)]),
     )
+    if self._contact_mode:
+      items["pen_force"] = lambda _: np.array([self._contact.force_n])
     if self._jitter is not None:  # the episode's draw: reset to reset, the first observation differs
       items["surface_offset"] = lambda _: np.array(self._offset.as_tuple())
     observables = {}

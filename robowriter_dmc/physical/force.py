@@ -1,0 +1,61 @@
+"""Holding the pen's force on the surface: an admittance along the surface normal.
+
+The nib rides on a spring of stiffness k (`entities.pen`), so pressing the
+pen's holder a depth d past the surface (from the unpressed nib's end)
+presses with F = k d once the nib touches. The controller commands that
+depth: the spring's share F*/k for the setpoint F*, plus a correction e
+that learns where the surface really is,
+
+    de/dt = clip(F* - F, -F*, F*) / b      while writing or touching,
+
+an admittance of damping b (F measured): with no contact, the holder seeks
+the surface at F*/b; pressed too hard, it backs off, no faster. e is kept between strokes (the
+surface's error stays), and held while the pen is up and free. Derivation
+and figures: docs/contact.md.
+"""
+
+import dataclasses
+
+import numpy as np
+
+# The admittance's damping: seeks a missing surface at F*/b = 0.1 m/s for 1 N.
+_DAMPING_NSPM = 10.0
+# Ink and the admittance count contact from this force on.
+TOUCH_FORCE_N = 0.05
+
+
+@dataclasses.dataclass
+class NormalForceController:
+  """The depth to press to, from the measured contact force.
+
+  Args:
+    setpoint_n: the force to hold while writing, N.
+    stiffness_npm: the nib spring's stiffness, N/m.
+    step_s: the control step, s.
+    max_correction_m: the largest surface error the correction may learn, m.
+    damping_nspm: the admittance's damping b, N s/m.
+  """
+  setpoint_n: float
+  stiffness_npm: float
+  step_s: float
+  max_correction_m: float = 0.015
+  damping_nspm: float = _DAMPING_NSPM
+  correction_m: float = 0.0
+
+  def reset(self):
+    self.correction_m = 0.0
+
+  def depth(self, force_n, pen_down):
+    """The depth to press the holder past the planned surface point now, m.
+
+    Args:
+      force_n: the contact's normal force on the nib, N.
+      pen_down: whether the plan is writing.
+    """
+    if pen_down or force_n > TOUCH_FORCE_N:
+      # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
+      error = min(max(self.setpoint_n - force_n, -self.setpoint_n), self.setpoint_n)
+      rate = error / self.damping_nspm
+      self.correction_m = float(np.clip(self.correction_m + rate * self.step_s,
+                                        -self.max_correction_m, self.max_correction_m))
+    return self.setpoint_n / self.stiffness_npm + self.correction_m

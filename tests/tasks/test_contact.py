@@ -1,0 +1,87 @@
+"""Real contact: the sprung nib touches the paper or the sphere, the force is held, ink comes from it."""
+
+import functools
+
+import numpy as np
+import pytest
+
+import robowriter_dmc
+from robowriter_dmc import runner
+from robowriter_dmc.grading import checks
+from robowriter_dmc.grading import report
+from robowriter_dmc.physical import force
+
+
+@functools.lru_cache(maxsize=None)
+def _finished(task_name, offset=None):
+  kwargs = dict(text="Hi", contact=True)
+  if offset is not None:
+    kwargs["surface_offset"] = offset
+  env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
+  runner.run_episode(env)
+  return env
+
+
+def _writing_force(env):
+  record = env.task.tip_record()
+  return record["pen_force"][record["pen_down"] > 0.5]
+
+
+def test_on_the_plane_it_holds_the_force_and_meets_the_brief():
+  env = _finished("plane_text")
+  result = {c.name: c for c in checks.check_episode(env.task, "plane_text")}
+  assert all(c.passed for c in result.values()), [c for c in result.values() if not c.passed]
+  pen_force = _writing_force(env)
+  assert np.sqrt(np.mean((pen_force - 1.0)**2)) < 0.3  # RMS within 30% of the 1 N setpoint
+  assert abs(pen_force.mean() - 1.0) < 0.05
+  assert report.evaluate(env.task)["ink_coverage"] > 0.98
+
+
+@pytest.mark.parametrize("task_name", ["plane_text", "sphere_text"])
+def test_ink_comes_from_the_contact_force(task_name):
+  env = _finished(task_name)
+  record = env.task.tip_record()
+  touching = record["pen_force"] > force.TOUCH_FORCE_N
+  inked = record["ink_width"] > 0
+  assert inked.any() and not (inked & ~touching).any()
+  assert (touching & ~inked).sum() <= 0.01 * touching.sum()  # only off the sheet
+  # Pressed, the nib has slid into the pen by about the force over the spring's stiffness.
+  assert np.median(record["press"][inked]) == pytest.approx(1.0 / 200.0, rel=0.2)
+
+
+def test_the_sphere_writes_to_its_end_with_contact():
+  env = _finished("sphere_text")
+  assert env.task.fault is None and env.task.should_terminate_episode(env.physics)
+  pen_force = _writing_force(env)
+  assert abs(np.median(pen_force) - 1.0) < 0.1
+  assert report.evaluate(env.task)["ink_coverage"] > 0.85
+
+
+@pytest.mark.parametrize("dz_m", [0.01, -0.01])
+def test_force_feedback_finds_a_sheet_that_is_higher_or_lower(dz_m):
+  env = _finished("plane_text", (0.0, 0.0, dz_m, 0.0))
+  figures = report.evaluate(env.task)
+  assert figures["ink_coverage"] >= 0.98, figures
+  assert env.task.fault is None
+  assert abs(np.median(_writing_force(env)) - 1.0) < 0.1
+
+
+def test_the_observation_is_the_simulated_force():
+  env = robowriter_dmc.load("plane_text", task_kwargs=dict(text="Hi", contact=True))
+  timestep = env.reset()
+  seen = []
+  while not timestep.last():
+    timestep = env.step(np.zeros(env.action_spec().shape))
+    seen.append(float(timestep.observation["pen_force"][0]))
+  np.testing.assert_allclose(seen, env.task.tip_record()["pen_force"])
+  assert max(seen) > 0.5
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(contact="yes"), "contact"),
+    (dict(contact=True, pen_force=5.0), "pen_force"),
+    (dict(pen_force=1.0), "contact=True"),
+])
+def test_bad_contact_settings_are_refused(kwargs, message):
+  with pytest.raises(ValueError, match=message):
+    robowriter_dmc.load("plane_text", task_kwargs=kwargs)
