@@ -87,7 +87,14 @@ class Pen(composer.Entity):
     return self._nib_tip
 
   @property
+  def body_geoms(self):
+    """The pen's geoms that must not touch the surface: all but the nib's."""
+    return [g for g in self._mjcf_root.find_all("geom")
+            if g.name not in ("nib", "nib_ball")]
+
+  @property
   def nib_geom(self):
+    """The geom that touches the surface: the nib's ball if sprung, else the (visual) nib."""
     return self._nib
 
   @property

@@ -11,9 +11,10 @@ velocity, and the observations say where the pen should be. `after_step`
 records where the simulated tip really was (the ink comes from that record)
 and looks for faults (`faults.FaultWatch`).
 
-Reward, every step: 1 while the tip is within 1 mm of the plan's target,
-then a Gaussian tail, 0.1 at 6 mm (`dm_control.utils.rewards.tolerance`'s
-shape, bounds 1 mm, margin 5 mm).
+The writing tool (`tools`: the brief's kinematic pen, a brush, or a sprung
+nib in real contact) says where the plan's target goes and what ink the tip
+leaves; the placement (`placement`) says where the surface really lies. The
+action and the reward are in `actions`.
 """
 
 import math
@@ -21,7 +22,6 @@ import math
 from dm_control import composer
 from dm_control import mjcf
 from dm_control.composer.observation import observable
-from dm_env import specs
 import numpy as np
 
 from robowriter_dmc import ik as ik_lib
@@ -33,47 +33,25 @@ from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
 from robowriter_dmc.entities import ur5e
-from robowriter_dmc.physical import brush as brush_lib
-from robowriter_dmc.physical import force as force_lib
-from robowriter_dmc.physical import offset as offset_lib
-from robowriter_dmc.tasks import contact as contact_lib
+from robowriter_dmc.tasks import actions
 from robowriter_dmc.tasks import controller as controller_lib
 from robowriter_dmc.tasks import episode
 from robowriter_dmc.tasks import faults as faults_lib
 from robowriter_dmc.tasks import ink as ink_lib
 from robowriter_dmc.tasks import pen_kinematics
+from robowriter_dmc.tasks import placement as placement_lib
+from robowriter_dmc.tasks import tools
 
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
 PEN_MODES = (*episode.PEN_MODES, "brush")
 CONTROLLERS = ("builtin", "external")
-# The UR5e's joint speed limit: the external mode's action bound.
-MAX_JOINT_SPEED_RADPS = np.pi
 # "Back at the start pose and still": the episode ends within these.
 _AT_REST_RAD = 2e-3
 _AT_REST_RADPS = 5e-3
-# Built-in mode's action: a bounded offset added to the controller's joint targets.
-ACTION_OFFSET_LIMIT_RAD = 0.05
-# Reward: 1 while the tip is within 1 mm of its target, fading out over 5 mm
-# (a Gaussian that is 0.1 at the margin, as `rewards.tolerance` has it).
-_REWARD_BOUND_M = 1e-3
-_REWARD_MARGIN_M = 5e-3
-_REWARD_SCALE = math.sqrt(-2.0 * math.log(0.1))
 # The paper or the cap reaches this far beyond the writing area.
 _SHEET_BORDER_M = 0.02
 # After the plan ends, time allowed to come to rest within the time limit.
 _SETTLE_S = 2.0
-
-
-def tracking_reward(distance_m):
-  """The reward for a tip `distance_m` from its target: 1 within 1 mm, then a Gaussian tail.
-
-  `rewards.tolerance(d, bounds=(0, 1 mm), margin=5 mm)` (its Gaussian, 0.1
-  at the margin), in plain floats: it runs every step.
-  """
-  excess = distance_m - _REWARD_BOUND_M
-  if excess <= 0.0:
-    return 1.0
-  return math.exp(-0.5 * (excess / _REWARD_MARGIN_M * _REWARD_SCALE)**2)
 
 
 class WritingTask(composer.Task):
@@ -106,7 +84,7 @@ class WritingTask(composer.Task):
       observation `surface_offset` then gives it.
     contact: the pen's nib is sprung and touches the surface for real; a
       force controller holds `pen_force_n` while writing, and ink comes
-      from the contact (`contact.NibContact`). The observation `pen_force`
+      from the contact (`tools.SprungNib`). The observation `pen_force`
       gives the force.
     pen_force_n: the pen force to hold in the contact mode, N.
 
@@ -129,12 +107,6 @@ class WritingTask(composer.Task):
     policy = plan_lib.make_timing(timing, **(timing_params or {}))
     self._area = area or layout_lib.WritingArea()
     self._surface = surface
-    self._fixed_offset = surface_offset or offset_lib.SurfaceOffset()
-    self._jitter = None
-    if surface_jitter:
-      self._jitter = (offset_lib.PLANE_JITTER if isinstance(surface, surfaces.Plane)
-                      else offset_lib.SPHERE_JITTER)
-    self._offset, self._actual_surface = self._fixed_offset, surface
     self._text = text
     self._layout = layout_lib.layout_text(text, self._area, height_m=height_m, font=font,
                                           wrap=wrap)
@@ -142,24 +114,24 @@ class WritingTask(composer.Task):
 
     self._arena = arena_lib.WritingArena()
     self._arm = ur5e.UR5e()
-    self._contact_mode, self._pen_force_n = contact, pen_force_n
-    self._contact = None
+    if pen == "brush" and contact:
+      raise ValueError("pen='brush' is a kinematic brush: it takes contact=False")
     self._pen = pen_lib.Pen(sprung=contact)
     self._arm.attach(self._pen)
     self._arena.attach(self._arm)
     b = _SHEET_BORDER_M
     self._sheet_bounds = (self._area.x_min_m - b, self._area.y_min_m - b,
                           self._area.x_max_m + b, self._area.y_max_m + b)
+    self._placement = placement_lib.SurfacePlacement(surface, self._area.centre,
+                                                     self._sheet_bounds, surface_offset,
+                                                     surface_jitter)
     if isinstance(surface, surfaces.Plane):
       self._prop = table.Table(surface.height_m, self._sheet_bounds, contact=contact)
     else:
       self._prop = sphere_cap.SphereCap(surface, self._sheet_bounds, contact=contact)
     self._arena.attach(self._prop)
     self.set_timesteps(control_timestep=CONTROL_TIMESTEP_S, physics_timestep=CONTROL_TIMESTEP_S)
-    limit = ACTION_OFFSET_LIMIT_RAD if not self._external else MAX_JOINT_SPEED_RADPS
-    self._action_spec = specs.BoundedArray(
-        (6,), np.float64, minimum=np.full(6, -limit), maximum=np.full(6, limit),
-        name="\t".join(j.name for j in self._arm.joints))
+    self._action_spec = actions.action_spec(self._external, [j.name for j in self._arm.joints])
 
     # The plan needs the arm's kinematics, so it is built on a physics of our own.
     # Building it here reports unreachable text before any episode runs.
@@ -168,13 +140,12 @@ class WritingTask(composer.Task):
     self._plan = episode.plan_episode(self._layout, surface, self._axis_mode, policy,
                                       self._kinematics.at, lift_m=lift_m,
                                       clock_s=CONTROL_TIMESTEP_S)
-    self._brush_depth = None
-    if pen == "brush":
-      if contact:
-        raise ValueError("pen='brush' is a kinematic brush: it takes contact=False")
-      ticks = self._plan.table()
-      self._brush_depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
-                                                ticks["pen_down"] & ticks["cartesian"], surface)
+    if contact:
+      self._tool = tools.SprungNib(self._pen, surface, pen_force_n, CONTROL_TIMESTEP_S)
+    elif pen == "brush":
+      self._tool = tools.Brush(self._plan, surface, CONTROL_TIMESTEP_S)
+    else:
+      self._tool = tools.Ballpoint()
     self._bound_physics = None
     self._recorder = ink_lib.TipRecorder()
     self._sample = None
@@ -214,27 +185,22 @@ class WritingTask(composer.Task):
     self._arm.configure_joints(physics, ur5e.START_POSE)
     if self._bound_physics is not physics:
       self._bind(physics)
-    self._place_surface(physics, random_state)
+    self._placement.new_episode(physics, self._prop, self._watch, random_state)
     self._recorder.clear()
     self._watch.reset()
-    if self._contact is not None:
-      self._contact.reset()
+    self._tool.reset()
     self._done = False
     self._fault = None
     self._update_target(0.0)
 
   def before_step(self, physics, action, random_state):
-    action = self._checked_action(action)
+    action = actions.checked(action, self._action_spec)
     data = self._data
     q = data.qpos[self._kinematics.qpos_index]
     if self._external:
       ctrl = controller_lib.servo_targets(q, action, self._step_and_lead_s)
     else:
-      sample = self._sample
-      if self._contact is not None:
-        sample = self._contact.press(sample)
-      elif self._brush_depth is not None:
-        sample = self._brushed(sample)
+      sample = self._tool.command(self._sample, data.time)
       joint_vel = self._controller.joint_velocity(self._model, data, sample)
       ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s)
       if action.any():
@@ -245,7 +211,7 @@ class WritingTask(composer.Task):
     data = self._data
     kin = self._kinematics
     tip = data.site_xpos[self._tip_site_id]
-    distance = float(self._actual_surface.signed_distance(tip))
+    distance = float(self._placement.surface.signed_distance(tip))
     fault = self._watch.check(data, distance, tip)
     if fault is not None and fault.kind == "physics_diverged":
       # MuJoCo has reset the state: there is nothing true left to record.
@@ -254,14 +220,9 @@ class WritingTask(composer.Task):
     self._update_target(data.time)
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
-    if self._brush_depth is not None:
-      press, force = max(0.0, -distance), 0.0
-      ink_width = self._ink_width(tip, distance, float(brush_lib.width_from_depth(press)))
-    elif self._contact is None:
-      ink_width, press, force = self._ink_width(tip, distance), 0.0, 0.0
-    else:
-      force, press = self._contact.read(), self._contact.travel_m
-      ink_width = self._ink_width(tip, 0.0) if force > force_lib.TOUCH_FORCE_N else 0.0
+    ink_width, press, force = self._tool.touch(distance)
+    if ink_width and not self._placement.on_sheet(tip):
+      ink_width = 0.0
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
     self._recorder.append(data.time, tip, self._target_pos, self._pen_down, self._move_index,
                           distance, data.site_xmat[kin.site_id, 2::3], q, qd, ink_width, press,
@@ -277,7 +238,7 @@ class WritingTask(composer.Task):
     """1 within 1 mm of the target, a Gaussian tail beyond: 0.1 at 6 mm, 1e-4 at 15 mm."""
     tip = self._data.site_xpos[self._tip_site_id]
     (x, y, z), (tx, ty, tz) = tip.tolist(), self._target_pos.tolist()
-    return tracking_reward(math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2))
+    return actions.tracking_reward(math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2))
 
   def should_terminate_episode(self, physics):
     return self._done
@@ -331,20 +292,20 @@ class WritingTask(composer.Task):
   @property
   def actual_surface(self):
     """The `Surface` where it lies this episode: `surface` moved by `surface_offset`."""
-    return self._actual_surface
+    return self._placement.surface
 
   @property
   def surface_offset(self):
     """This episode's `offset.SurfaceOffset` of the surface from where it is planned."""
-    return self._offset
+    return self._placement.offset
 
   def to_sheet_frame(self, points):
     """(N, 3) world points in the sheet's (or cap's) own frame: where they are on the material."""
-    return self._offset.undo(points, self._area.centre)
+    return self._placement.to_sheet_frame(points)
 
   def expected_polylines(self):
     """The planned pen-down polylines carried with the surface: where the ink belongs, (N, 3)."""
-    return [self._offset.apply(p, self._area.centre) for p in self._plan.pen_down_polylines()]
+    return [self._placement.carried(p) for p in self._plan.pen_down_polylines()]
 
   @property
   def pen_mode(self):
@@ -413,11 +374,9 @@ class WritingTask(composer.Task):
     return tip, width > 0, width
 
   def _inked_points(self, step):
-    """The tip (for a brush: where it meets the surface) and the ink's width, from `step` on."""
-    if self._brush_depth is None:
-      return self._recorder.since(step, "tip", "ink_width")
+    """Where the ink lies (the tool says) and its width, for the steps from `step` on."""
     tip, width, distance = self._recorder.since(step, "tip", "ink_width", "surface_distance")
-    return tip - distance[:, None] * self._actual_surface.normal(tip), width
+    return self._tool.ink_points(tip, distance, self._placement.surface), width
 
   def plan_polylines(self):
     """The planned pen-down polylines, (N, 3) arrays in the world frame."""
@@ -434,76 +393,17 @@ class WritingTask(composer.Task):
         self._kinematics, self._ik, self._pen_axis, self._step_and_lead_s,
         self._arm.servo_stiffness(physics), CONTROL_TIMESTEP_S)
     # The nib touches the surface by design: the tip's depth is checked instead.
-    pen_body = [g for g in self._pen.mjcf_model.find_all("geom") if g.name != "nib"]
+    pen_body = self._pen.body_geoms
     arm = self._arm.mjcf_model.find_all("geom", exclude_attachments=True)
     self._watch = faults_lib.FaultWatch(
         physics, [*arm, *pen_body], self._surface,
         self._prop.material_bounds, self._prop.thickness_m, (ur5e.START_POSE, ik_lib.REST_POSE),
         self._kinematics.qpos_index)
     self._tip_site_id = int(physics.bind(self._pen.nib_tip_site).element_id)
-    if self._contact_mode:
-      self._contact = contact_lib.NibContact(physics, self._pen, self._surface, self._pen_force_n,
-                                             CONTROL_TIMESTEP_S)
+    self._tool.bind(physics)
     self._model = physics.model.ptr
     self._data = physics.data.ptr
     self._bound_physics = physics
-
-  def _checked_action(self, action):
-    """The action as (6,) float64 within the spec, or a ValueError saying what is wrong."""
-    spec = self._action_spec
-    if isinstance(action, np.ndarray) and action.dtype == np.float64 and action.shape == (6,):
-      if not action.any():  # zeros, the common case: finite and within any bounds
-        return action
-      array = action
-    else:
-      array = np.asarray(action)
-      if array.dtype.kind not in "iuf":
-        raise ValueError(f"the action must be {spec.shape[0]} real numbers (one per joint: "
-                         f"{spec.name.replace(chr(9), ', ')}), got {action!r}")
-      if array.shape != spec.shape:
-        raise ValueError(f"the action must have shape {spec.shape} (one number per joint), "
-                         f"got shape {array.shape}")
-      array = array.astype(np.float64)
-    if not np.isfinite(array).all():
-      bad = [j.name for j, v in zip(self._arm.joints, array) if not np.isfinite(v)]
-      raise ValueError(f"the action must be finite; got {array.tolist()} (not finite for {bad})")
-    return np.clip(array, spec.minimum, spec.maximum)
-
-  def _place_surface(self, physics, random_state):
-    """Puts the surface where it lies this episode: the fixed offset, or a new draw."""
-    if self._jitter is not None:
-      self._offset = offset_lib.SurfaceOffset.draw(random_state, self._jitter)
-    centre = self._area.centre
-    self._prop.place(physics, self._offset, centre)
-    self._actual_surface = self._offset.moved(self._surface, centre)
-    self._watch.move_surface(self._actual_surface,
-                             self.to_sheet_frame if self._offset.yaw_rad else None)
-
-  def _brushed(self, sample):
-    """The plan's `sample` with the brush pressed its planned depth along the normal."""
-    tick = int(round(self._data.time / CONTROL_TIMESTEP_S))
-    if sample.tip_pos is None or tick >= len(self._brush_depth) or not self._brush_depth[tick]:
-      return sample
-    normal = self._surface.normal(sample.tip_pos)[0]
-    return plan_lib.PlanSample(pen_down=sample.pen_down,
-                               tip_pos=sample.tip_pos - self._brush_depth[tick] * normal,
-                               tip_vel=sample.tip_vel)
-
-  def _ink_width(self, tip, distance_m, width_m=ink_lib.PEN_LINE_WIDTH_M):
-    """The ink the tip leaves this step, m: `width_m` where it touches the sheet, else 0.
-
-    Touching: within `ink.CONTACT_M` of the surface, or for the brush, anywhere into it.
-    """
-    if distance_m > ink_lib.CONTACT_M or (distance_m < -ink_lib.CONTACT_M and
-                                          self._brush_depth is None):
-      return 0.0
-    x, y = float(tip[0]), float(tip[1])
-    if self._offset:
-      x, y, _ = self.to_sheet_frame(tip).tolist()
-    x_min, y_min, x_max, y_max = self._sheet_bounds
-    if x_min <= x <= x_max and y_min <= y <= y_max:
-      return width_m
-    return 0.0
 
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
@@ -534,10 +434,11 @@ class WritingTask(composer.Task):
         pen_down=lambda _: np.array([float(self._pen_down)]),
         progress=lambda _: np.array([min(1.0, self._data.time / self._plan.duration_s)]),
     )
-    if self._contact_mode:
-      items["pen_force"] = lambda _: np.array([self._contact.force_n])
-    if self._jitter is not None:  # the episode's draw: reset to reset, the first observation differs
-      items["surface_offset"] = lambda _: np.array(self._offset.as_tuple())
+    if isinstance(self._tool, tools.SprungNib):
+      items["pen_force"] = lambda _: np.array([self._tool.force_n])
+    if self._placement.jitter_bounds is not None:
+      # The episode's draw: from reset to reset the first observation differs.
+      items["surface_offset"] = lambda _: np.array(self._placement.offset.as_tuple())
     observables = {}
     for name, function in items.items():
       observables[name] = observable.Generic(function)

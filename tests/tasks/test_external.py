@@ -159,8 +159,8 @@ def test_a_policy_is_found_by_name(tmp_path):
 
 def test_the_reward_is_dm_controls_tolerance_with_a_1_mm_bound_and_a_5_mm_margin():
   from dm_control.utils import rewards  # pylint: disable=g-import-not-at-top
-  from robowriter_dmc.tasks import writing  # pylint: disable=g-import-not-at-top
+  from robowriter_dmc.tasks import actions  # pylint: disable=g-import-not-at-top
   for distance in (0.0, 5e-4, 1e-3, 1.5e-3, 3e-3, 6e-3, 1e-2, 0.1):
     expected = rewards.tolerance(distance, bounds=(0.0, 1e-3), margin=5e-3)
-    assert writing.tracking_reward(distance) == pytest.approx(float(expected), rel=1e-12, abs=1e-15)
-  assert writing.tracking_reward(6e-3) == pytest.approx(0.1)
+    assert actions.tracking_reward(distance) == pytest.approx(float(expected), rel=1e-12, abs=1e-15)
+  assert actions.tracking_reward(6e-3) == pytest.approx(0.1)

@@ -1,0 +1,59 @@
+"""Where the written surface lies this episode, and what that means for the ink.
+
+The plan is made for the surface where the task is told it is. The surface
+in the scene may lie moved (`offset.SurfaceOffset`): fixed by the task's
+`surface_offset`, or drawn anew each episode with `surface_jitter`. Ink and
+faults are then judged against the surface where it lies, and the sheet's
+bounds in its own frame.
+"""
+
+from robowriter_dmc import surfaces
+from robowriter_dmc.physical import offset as offset_lib
+
+
+class SurfacePlacement:
+  """The surface's offset this episode, and the moved surface and sheet it gives.
+
+  Args:
+    surface: the planned `Surface`.
+    pivot_xy: (x, y) the yaw turns about (the writing area's centre), m.
+    sheet_bounds: (x_min, y_min, x_max, y_max) of the material that takes
+      ink, in its own frame, m.
+    offset: the fixed `offset.SurfaceOffset`; None for none.
+    jitter: draw an offset each episode within the surface kind's bounds.
+  """
+
+  def __init__(self, surface, pivot_xy, sheet_bounds, offset=None, jitter=False):
+    self._planned = surface
+    self._pivot = pivot_xy
+    self.sheet_bounds = sheet_bounds
+    self._fixed = offset or offset_lib.SurfaceOffset()
+    self.jitter_bounds = None
+    if jitter:
+      self.jitter_bounds = (offset_lib.PLANE_JITTER if isinstance(surface, surfaces.Plane)
+                            else offset_lib.SPHERE_JITTER)
+    self.offset, self.surface = self._fixed, surface
+
+  def new_episode(self, physics, prop, watch, random_state):
+    """Places `prop` (and tells the fault `watch`) for a new episode."""
+    if self.jitter_bounds is not None:
+      self.offset = offset_lib.SurfaceOffset.draw(random_state, self.jitter_bounds)
+    prop.place(physics, self.offset, self._pivot)
+    self.surface = self.offset.moved(self._planned, self._pivot)
+    watch.move_surface(self.surface, self.to_sheet_frame if self.offset.yaw_rad else None)
+
+  def to_sheet_frame(self, points):
+    """World points in the surface's own frame: where they are on the material."""
+    return self.offset.undo(points, self._pivot)
+
+  def carried(self, points):
+    """Planned points carried with the surface: where they lie on it now."""
+    return self.offset.apply(points, self._pivot)
+
+  def on_sheet(self, tip):
+    """Whether a (3,) tip is over the material, which takes ink."""
+    x, y = float(tip[0]), float(tip[1])
+    if self.offset:
+      x, y, _ = self.to_sheet_frame(tip).tolist()
+    x_min, y_min, x_max, y_max = self.sheet_bounds
+    return x_min <= x <= x_max and y_min <= y <= y_max

@@ -1,0 +1,169 @@
+"""The writing tool: how it meets the surface, where the plan's target goes, and the ink it leaves.
+
+The task steps every tool alike, through three calls:
+
+- `command(sample)`: the plan's target, pressed as the tool needs;
+- `touch(distance_m)`: after the step, (ink width, press, force) where the
+  tip is (the task checks that it is over the sheet);
+- `ink_points(tip, distance_m, surface)`: where the ink lies for tips.
+
+`Ballpoint` is the brief's kinematic pen (held on the surface, ink within
+`ink.CONTACT_M` of it); `Brush` presses the depths `brush.tick_depths`
+plans and inks as wide as the depth it reached; `SprungNib` touches the
+surface for real and holds the force (`force.NormalForceController`).
+"""
+
+import mujoco
+import numpy as np
+
+from robowriter_dmc import plan as plan_lib
+from robowriter_dmc.entities import pen as pen_lib
+from robowriter_dmc.physical import brush as brush_lib
+from robowriter_dmc.physical import force as force_lib
+from robowriter_dmc.tasks import ink as ink_lib
+
+# SprungNib: its depth fades in over this height above the surface (each
+# descent is straight down), m ...
+_FADE_M = 0.01
+# ... and is let go over this time when a stroke ends (a smoothstep), so
+# the nib leaves the paper before the hop turns sideways, s.
+_RELEASE_S = 0.02
+
+
+class Ballpoint:
+  """The kinematic pen: the controller holds its tip on the surface; no contact is simulated."""
+
+  force_n = 0.0
+
+  def bind(self, physics):
+    """Caches what the tool reads of a (newly compiled) physics."""
+
+  def reset(self):
+    """Forgets the last episode."""
+
+  def command(self, sample, time_s):
+    """The plan's `sample` at `time_s`, as the controller should follow it."""
+    del time_s
+    return sample
+
+  def touch(self, distance_m):
+    """(ink width m, press m, force N) for a tip `distance_m` above the surface."""
+    if abs(distance_m) <= ink_lib.CONTACT_M:
+      return ink_lib.PEN_LINE_WIDTH_M, 0.0, 0.0
+    return 0.0, 0.0, 0.0
+
+  def ink_points(self, tip, distance_m, surface):
+    """Where the ink of (N, 3) tips lies: at the tips."""
+    del distance_m, surface
+    return tip
+
+
+class Brush(Ballpoint):
+  """A kinematic brush, pressed the planned depth along the normal; ink as wide as it went in.
+
+  Args:
+    plan: the episode's `plan.Plan` (tabulated).
+    surface: the planned `Surface`.
+    step_s: the control step (the plan's tick), s.
+  """
+
+  def __init__(self, plan, surface, step_s):
+    ticks = plan.table()
+    self._depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
+                                        ticks["pen_down"] & ticks["cartesian"], surface)
+    self._surface, self._step_s = surface, step_s
+
+  def command(self, sample, time_s):
+    tick = int(round(time_s / self._step_s))
+    if sample.tip_pos is None or tick >= len(self._depth) or not self._depth[tick]:
+      return sample
+    normal = self._surface.normal(sample.tip_pos)[0]
+    return plan_lib.PlanSample(pen_down=sample.pen_down,
+                               tip_pos=sample.tip_pos - self._depth[tick] * normal,
+                               tip_vel=sample.tip_vel)
+
+  def touch(self, distance_m):
+    if distance_m > ink_lib.CONTACT_M:
+      return 0.0, 0.0, 0.0
+    press = max(0.0, -distance_m)
+    return float(brush_lib.width_from_depth(press)), press, 0.0
+
+  def ink_points(self, tip, distance_m, surface):
+    """Where the brush meets the surface: the tips moved back onto it along the normal."""
+    return tip - np.asarray(distance_m)[:, None] * surface.normal(tip)
+
+
+class SprungNib(Ballpoint):
+  """The sprung nib in contact: its force read from MuJoCo, the plan's target pressed to hold it.
+
+  The plan places the unpressed nib's end (the pen's `tip` site) on the
+  planned surface; `command` moves that target along the normal by the
+  depth the force controller asks for, faded in over the last `_FADE_M` of
+  each descent and let go over `_RELEASE_S` when a stroke ends.
+
+  Args:
+    pen: the sprung `entities.pen.Pen`.
+    surface: the planned `Surface` (the normal and the height come from it).
+    setpoint_n: the pen force to hold while writing, N.
+    step_s: the control step, s.
+  """
+
+  def __init__(self, pen, surface, setpoint_n, step_s):
+    self._pen, self._surface, self._step_s = pen, surface, step_s
+    self._force = force_lib.NormalForceController(setpoint_n, pen_lib.NIB_STIFFNESS_NPM, step_s)
+    self._wrench = np.zeros(6)
+    self.reset()
+
+  def bind(self, physics):
+    self._model, self._data = physics.model.ptr, physics.data.ptr
+    self._nib_geom = int(physics.bind(self._pen.nib_geom).element_id)
+    self._nib_qpos = int(physics.bind(self._pen.nib_joint).qposadr)
+
+  def reset(self):
+    self._force.reset()
+    self.force_n = 0.0
+    self._was_down = False
+    self._released_s = None  # time since the stroke ended, while letting go
+
+  @property
+  def correction_m(self):
+    """How far past the planned surface the controller has found the real one, m."""
+    return self._force.correction_m
+
+  def command(self, sample, time_s):
+    del time_s
+    if sample.tip_pos is None:
+      return sample
+    depth = self._force.depth(self.force_n, sample.pen_down)
+    height = float(self._surface.signed_distance(sample.tip_pos))
+    weight = min(1.0, max(0.0, 1.0 - height / _FADE_M))
+    if self._was_down and not sample.pen_down:
+      self._released_s = 0.0
+    self._was_down = sample.pen_down
+    if self._released_s is not None:
+      if height > _FADE_M:  # clear of the surface: the next descent fades in again
+        self._released_s = None
+      else:
+        self._released_s += self._step_s
+        u = min(1.0, self._released_s / _RELEASE_S)
+        weight *= 1.0 - u * u * (3.0 - 2.0 * u)
+    if weight == 0.0:
+      return sample
+    normal = self._surface.normal(sample.tip_pos)[0]
+    return plan_lib.PlanSample(pen_down=sample.pen_down,
+                               tip_pos=sample.tip_pos - (weight * depth) * normal,
+                               tip_vel=sample.tip_vel)
+
+  def touch(self, distance_m):
+    """Ink where the contact's normal force on the nib exceeds `force.TOUCH_FORCE_N`."""
+    del distance_m
+    data, total = self._data, 0.0
+    for i in range(data.ncon):
+      geoms = data.contact.geom[i]
+      if geoms[0] == self._nib_geom or geoms[1] == self._nib_geom:
+        mujoco.mj_contactForce(self._model, data, i, self._wrench)
+        total += self._wrench[0]
+    self.force_n = total
+    press = float(data.qpos[self._nib_qpos])
+    width = ink_lib.PEN_LINE_WIDTH_M if total > force_lib.TOUCH_FORCE_N else 0.0
+    return width, press, total
