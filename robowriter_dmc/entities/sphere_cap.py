@@ -15,9 +15,9 @@ from robowriter_dmc.entities import surface_prop
 # Vertices along x and y: at 1.3 m radius a 25 mm grid sags 60 um between
 # vertices, far below what a picture shows.
 _GRID = (41, 25)
-# The contact heightfield's spacing: a chord of h sags h^2 / 8R, 2.4 um at 5 mm.
-_HFIELD_STEP_M = 0.005
-_HFIELD_BASE_M = 0.004
+# Half the side of the tangent patch the nib touches, m, and where it waits.
+_PATCH_HALF_M = 0.01
+_PARKED = np.array([0.0, 0.0, -10.0])
 
 
 def cap_mesh(surface, bounds, thickness_m, grid=_GRID):
@@ -46,27 +46,14 @@ def cap_mesh(surface, bounds, thickness_m, grid=_GRID):
   return vertices, np.concatenate([top_faces, bottom_faces, side_faces])
 
 
-def cap_heights(surface, bounds, step_m=None):
-  """The surface's heights on a grid over `bounds`, as a heightfield takes them.
-
-  Returns:
-    heights: (rows, cols) z of the surface, m; rows run along y, columns along x.
-    size: (x half-width, y half-width) of the grid, m.
-  """
-  step_m = step_m or _HFIELD_STEP_M
-  x_min, y_min, x_max, y_max = bounds
-  cols = int(np.ceil((x_max - x_min) / step_m)) + 1
-  rows = int(np.ceil((y_max - y_min) / step_m)) + 1
-  x, y = np.meshgrid(np.linspace(x_min, x_max, cols), np.linspace(y_min, y_max, rows))
-  heights = surface.project(np.column_stack([x.ravel(), y.ravel()]))[:, 2].reshape(rows, cols)
-  return heights, ((x_max - x_min) / 2, (y_max - y_min) / 2)
-
-
 class SphereCap(surface_prop.SurfaceProp):
-  """A visual spherical cap over the writing area; with `contact`, a heightfield to touch.
+  """A visual spherical cap over the writing area; with `contact`, a patch of it to touch.
 
-  The heightfield (`cap_heights`) has the sphere's heights every 5 mm and
-  collides with a sprung nib only (`pen.NIB_CONTYPE`); it is not drawn.
+  A heightfield's triangles make the nib's contact hop between them (one
+  contact, then two), and the nib chatters (docs/contact.md has the
+  figures). What the nib touches instead is a small box kept tangent to the
+  sphere under it (`follow`), moved each step as a mocap body: the sphere's
+  exact height and normal where the nib is, and one smooth contact.
   """
 
   def _build(self, surface, bounds, thickness_m=0.004, contact=False, name="sphere_cap"):
@@ -79,13 +66,43 @@ class SphereCap(surface_prop.SurfaceProp):
     self._body = self._mjcf_root.find("body", "sphere_cap")
     self._body.add(
         "geom", name="cap", type="mesh", mesh=mesh, material="surface")
-    if contact:
-      heights, (half_x, half_y) = cap_heights(surface, bounds)
-      low, rise = heights.min(), max(heights.max() - heights.min(), 1e-6)
-      hfield = self._mjcf_root.asset.add(
-          "hfield", name="cap_contact", nrow=heights.shape[0], ncol=heights.shape[1],
-          size=(half_x, half_y, rise, _HFIELD_BASE_M), elevation=((heights - low) / rise).ravel())
-      self._body.add("geom", name="cap_contact", type="hfield", hfield=hfield,
-                     pos=((bounds[0] + bounds[2]) / 2, (bounds[1] + bounds[3]) / 2, low),
-                     contype=0, conaffinity=pen.NIB_CONTYPE, solref=pen.CONTACT_SOLREF,
-                     solimp=pen.CONTACT_SOLIMP, condim=pen.CONTACT_CONDIM, group=3, rgba=(0, 0, 0, 0))
+    self._contact, self._patch_body = contact, None
+
+  def attach_to(self, arena):
+    """Attaches the cap to `arena`, and with `contact` its patch straight under the world.
+
+    Mocap bodies must be children of the world body, and an entity's bodies
+    hang from its attachment frame: the patch goes into the arena's own model.
+    """
+    arena.attach(self)
+    if self._contact:
+      body = arena.mjcf_model.worldbody.add("body", name="sphere_cap_patch", mocap=True)
+      body.add("geom", name="sphere_cap_patch", type="box", size=(_PATCH_HALF_M,) * 3,
+               pos=(0, 0, -_PATCH_HALF_M), contype=0, conaffinity=pen.NIB_CONTYPE,
+               solref=pen.CONTACT_SOLREF, solimp=pen.CONTACT_SOLIMP, condim=pen.CONTACT_CONDIM,
+               group=3, rgba=(0, 0, 0, 0))
+      self._patch_body = body
+
+  def follow(self, physics, surface, point, on_cap=True):
+    """Puts the contact patch tangent to `surface` (where the sphere lies) under `point`.
+
+    Away from the cap (`on_cap` False) or far above or below the surface, the
+    patch is parked out of reach: there is no sphere to touch there.
+    """
+    if self._patch_body is None:
+      return
+    bound = physics.bind(self._patch_body)
+    distance = float(surface.signed_distance(np.asarray(point)))
+    if not on_cap or not -_PATCH_HALF_M < distance < _PATCH_HALF_M:
+      bound.mocap_pos = _PARKED
+      return
+    top = surface.project(np.asarray(point[:2])[None])[0]
+    bound.mocap_pos = top
+    bound.mocap_quat = _quat_from_z(surface.normal(top)[0])
+
+
+def _quat_from_z(z):
+  """(w, x, y, z) of the shortest rotation taking +z to the unit vector `z`."""
+  w = 1.0 + z[2]
+  quat = np.array([w, -z[1], z[0], 0.0])
+  return quat / np.linalg.norm(quat)

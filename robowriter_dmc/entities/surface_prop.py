@@ -12,6 +12,13 @@ class SurfaceProp(composer.Entity):
   body that carries the surface: moving it moves the surface).
   """
 
+  def attach_to(self, arena):
+    """Attaches the prop to `arena`."""
+    arena.attach(self)
+
+  def follow(self, physics, surface, point, on_cap=True):
+    """Keeps what the nib touches under `point` (the sphere's patch; the desk needs nothing)."""
+
   @property
   def body(self):
     """The MJCF body that carries the written surface."""

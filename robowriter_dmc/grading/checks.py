@@ -14,7 +14,8 @@ episode; a run passes when every check does.
 | pen_on_surface | the tip's largest distance to the surface while the plan had the pen down | <= 1 mm (the ink's contact distance) |
 | time_limit_180s | `plane_name` only: the simulated time back at the start pose | <= 180 s (the brief's limit) |
 | joint_speed | the fastest joint, all episode | <= pi rad/s (the UR5e's limit) |
-| tracking_rms, tracking_max | the tip's distance to the planned line while the pen is down | <= 0.3 mm RMS, <= 1 mm max |
+| tracking_rms, tracking_max | the tip's distance to the planned line while the pen is down (carried with the surface if it moved) | <= 0.3 mm RMS, <= 1 mm max |
+| pen_force | with contact only: the contact force's RMS error from the setpoint while the pen is down | <= 30% of the setpoint |
 """
 
 import dataclasses
@@ -33,6 +34,8 @@ _BRIEF_TIME_LIMIT_S = 180.0
 _JOINT_SPEED_RADPS = np.pi
 _TRACKING_RMS_MM = 0.3
 _TRACKING_MAX_MM = 1.0
+# With contact, the pen force's RMS error while writing, a fraction of the setpoint.
+_FORCE_BAND = 0.3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -112,6 +115,11 @@ def check_episode(task, task_name=None, terminated=None):
                       _TRACKING_RMS_MM, "mm", rms <= _TRACKING_RMS_MM))
   checks.append(Check("tracking_max", "the tip on the planned line while writing, worst", worst,
                       _TRACKING_MAX_MM, "mm", worst <= _TRACKING_MAX_MM))
+  if task.pen_force_setpoint_n is not None:
+    setpoint = task.pen_force_setpoint_n
+    error = figures["pen_down_pen_force_rms_error_n"]
+    checks.append(Check("pen_force", f"the pen force near its {setpoint:g} N while writing, RMS",
+                        error, _FORCE_BAND * setpoint, "N", error <= _FORCE_BAND * setpoint))
   return checks
 
 

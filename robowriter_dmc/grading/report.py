@@ -57,6 +57,35 @@ def ink_coverage(expected, ink):
   return float(np.mean(distance_to_polylines(points, ink) <= COVERED_M))
 
 
+# Steady writing: a stroke's samples this far from its start and its end.
+_STEADY_S = 0.05
+
+
+def pen_force_figures(record, setpoint_n):
+  """The contact force while writing, N: all pen-down samples, and steady ones.
+
+  Steady leaves out the first and last `_STEADY_S` of each stroke, where the
+  nib lands and lifts.
+  """
+  pen_down = record["pen_down"] > 0.5
+  edges = np.flatnonzero(np.diff(np.concatenate([[0], pen_down.astype(int), [0]])))
+  time = record["time"]
+  steady = np.zeros_like(pen_down)
+  for start, stop in zip(edges[::2], edges[1::2]):
+    run = time[start:stop]
+    steady[start:stop] = (run >= run[0] + _STEADY_S) & (run <= run[-1] - _STEADY_S)
+  figures = {"pen_force_setpoint_n": setpoint_n}
+  for name, mask in (("pen_down", pen_down), ("steady", steady)):
+    force = record["pen_force"][mask]
+    if not len(force):
+      force = np.zeros(1)
+    figures[f"{name}_pen_force_mean_n"] = float(force.mean())
+    figures[f"{name}_pen_force_rms_error_n"] = float(np.sqrt(np.mean((force - setpoint_n)**2)))
+    figures[f"{name}_pen_force_min_n"] = float(force.min())
+    figures[f"{name}_pen_force_max_n"] = float(force.max())
+  return figures
+
+
 def _rms_mm(errors_m):
   """RMS in millimetres; 0 for no samples (an episode that ended before writing)."""
   return 1e3 * float(np.sqrt(np.mean(errors_m**2))) if len(errors_m) else 0.0
@@ -113,6 +142,8 @@ def evaluate(task, wall_time_s=None):
       "end_pose_error_rad": float(np.abs(record["joint_pos"][-1] - ur5e.START_POSE).max())
                             if len(record["time"]) else None,
   }
+  if task.pen_force_setpoint_n is not None:
+    figures.update(pen_force_figures(record, task.pen_force_setpoint_n))
   if wall_time_s is not None:
     figures["wall_time_s"] = float(wall_time_s)
     figures["real_time_factor"] = sim_time / wall_time_s if wall_time_s > 0 else None

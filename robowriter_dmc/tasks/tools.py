@@ -110,6 +110,7 @@ class SprungNib(Ballpoint):
 
   def __init__(self, pen, surface, setpoint_n, step_s):
     self._pen, self._surface, self._step_s = pen, surface, step_s
+    self.setpoint_n = setpoint_n
     self._force = force_lib.NormalForceController(setpoint_n, pen_lib.NIB_STIFFNESS_NPM, step_s)
     self._wrench = np.zeros(6)
     self.reset()

@@ -129,7 +129,7 @@ class WritingTask(composer.Task):
       self._prop = table.Table(surface.height_m, self._sheet_bounds, contact=contact)
     else:
       self._prop = sphere_cap.SphereCap(surface, self._sheet_bounds, contact=contact)
-    self._arena.attach(self._prop)
+    self._prop.attach_to(self._arena)
     self.set_timesteps(control_timestep=CONTROL_TIMESTEP_S, physics_timestep=CONTROL_TIMESTEP_S)
     self._action_spec = actions.action_spec(self._external, [j.name for j in self._arm.joints])
 
@@ -140,6 +140,7 @@ class WritingTask(composer.Task):
     self._plan = episode.plan_episode(self._layout, surface, self._axis_mode, policy,
                                       self._kinematics.at, lift_m=lift_m,
                                       clock_s=CONTROL_TIMESTEP_S)
+    self._contact = contact
     if contact:
       self._tool = tools.SprungNib(self._pen, surface, pen_force_n, CONTROL_TIMESTEP_S)
     elif pen == "brush":
@@ -206,6 +207,9 @@ class WritingTask(composer.Task):
       if action.any():
         ctrl += action
     data.ctrl[self._actuator_ids] = ctrl
+    if self._contact:  # what the nib touches, under it
+      nib = data.site_xpos[self._tip_site_id]
+      self._prop.follow(physics, self._placement.surface, nib, self._placement.on_sheet(nib))
 
   def after_step(self, physics, random_state):
     data = self._data
@@ -306,6 +310,11 @@ class WritingTask(composer.Task):
   def expected_polylines(self):
     """The planned pen-down polylines carried with the surface: where the ink belongs, (N, 3)."""
     return [self._placement.carried(p) for p in self._plan.pen_down_polylines()]
+
+  @property
+  def pen_force_setpoint_n(self):
+    """The pen force held while writing, N, with contact; None for a kinematic tool."""
+    return self._tool.setpoint_n if self._contact else None
 
   @property
   def pen_mode(self):

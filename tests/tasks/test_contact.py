@@ -27,9 +27,11 @@ def _writing_force(env):
   return record["pen_force"][record["pen_down"] > 0.5]
 
 
-def test_on_the_plane_it_holds_the_force_and_meets_the_brief():
-  env = _finished("plane_text")
-  result = {c.name: c for c in checks.check_episode(env.task, "plane_text")}
+@pytest.mark.parametrize("task_name", ["plane_text", "sphere_text"])
+def test_it_holds_the_force_and_meets_the_brief(task_name):
+  env = _finished(task_name)
+  result = {c.name: c for c in checks.check_episode(env.task, task_name)}
+  assert "pen_force" in result
   assert all(c.passed for c in result.values()), [c for c in result.values() if not c.passed]
   pen_force = _writing_force(env)
   assert np.sqrt(np.mean((pen_force - 1.0)**2)) < 0.3  # RMS within 30% of the 1 N setpoint
@@ -49,12 +51,13 @@ def test_ink_comes_from_the_contact_force(task_name):
   assert np.median(record["press"][inked]) == pytest.approx(1.0 / 200.0, rel=0.2)
 
 
-def test_the_sphere_writes_to_its_end_with_contact():
-  env = _finished("sphere_text")
-  assert env.task.fault is None and env.task.should_terminate_episode(env.physics)
-  pen_force = _writing_force(env)
-  assert abs(np.median(pen_force) - 1.0) < 0.1
-  assert report.evaluate(env.task)["ink_coverage"] > 0.85
+def test_the_sphere_is_touched_where_it_lies_and_nowhere_else():
+  env = _finished("sphere_text", (0.0, 0.0, 0.008, 0.0))
+  assert report.evaluate(env.task)["ink_coverage"] >= 0.98
+  record = env.task.tip_record()
+  touching = record["pen_force"] > force.TOUCH_FORCE_N
+  # Only the nib's end on the sphere where it lies: within the contact's give of its surface.
+  assert np.abs(record["surface_distance"][touching]).max() < 1.5e-3
 
 
 @pytest.mark.parametrize("dz_m", [0.01, -0.01])
