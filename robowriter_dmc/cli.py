@@ -43,6 +43,13 @@ def _parse(argv):
   run.add_argument("--font", help="Latin font: hershey:NAME or grid (default: hershey:futural)")
   run.add_argument("--height", type=float, help="cap height, m (default: as large as fits)")
   run.add_argument("--wrap", action="store_true", help="break long lines at spaces")
+  run.add_argument("--pen", help="vertical (the default), normal, or brush (thick and thin)")
+  run.add_argument("--contact", action="store_true",
+                   help="a sprung nib that touches the surface, its force held (see --pen-force)")
+  run.add_argument("--pen-force", type=float, help="the pen force with --contact, N (default 1)")
+  run.add_argument("--surface-offset", metavar="DX,DY,DZ,YAW",
+                   help="the sheet or sphere lies moved from the plan's: m, m, m, rad")
+  run.add_argument("--locate", help="camera: find the sheet in the camera image first (plane)")
   run.add_argument("--policy", metavar="MODULE:FUNCTION",
                    help="drive the arm with a policy (the external mode): FUNCTION(env) returns "
                         "timestep -> joint velocities; MODULE is importable or a .py file "
@@ -79,9 +86,22 @@ def _parse(argv):
 def _task_kwargs(args):
   keys = dict(text=args.text, name=args.name, pinyin=args.pinyin, student_id=args.student_id,
               radius=args.radius, timing=args.timing, convex=args.convex or None, font=args.font,
-              height=args.height, wrap=args.wrap or None,
+              height=args.height, wrap=args.wrap or None, pen=args.pen,
+              contact=args.contact or None, pen_force=args.pen_force, locate=args.locate,
+              surface_offset=_numbers("--surface-offset", args.surface_offset),
               controller="external" if args.policy else None)
   return {k: v for k, v in keys.items() if v is not None}
+
+
+def _numbers(flag, text):
+  """A tuple of floats from "A,B,...", None for None, or a ValueError that names the flag."""
+  if text is None:
+    return None
+  try:
+    return tuple(float(n) for n in text.split(","))
+  except ValueError:
+    raise ValueError(f"{flag} takes numbers separated by commas, e.g. 0.01,0,0,0.05, "
+                     f"got {text!r}") from None
 
 
 def _size(flag, text):

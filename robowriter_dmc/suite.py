@@ -115,6 +115,8 @@ _SETTINGS = {
     "contact": "the sprung nib touches the surface for real and a force controller holds "
                "pen_force (default False: the kinematic pen)",
     "pen_force": "the pen force held with contact=True, N (default 1.0)",
+    "locate": "None (the default) or 'camera': find the sheet in the top_down camera's image "
+              "at each episode's start and write on it where it lies (plane tasks)",
 }
 # pen_force's range: the sprung nib's travel holds up to 2 N.
 _PEN_FORCE_RANGE_N = (0.2, 1.8)
@@ -158,6 +160,8 @@ def _checked_settings(settings):
                                           unit="N")
     if not checked.get("contact"):
       raise ValueError("pen_force is the force held in contact; pass contact=True with it")
+  if settings.get("locate") is not None:
+    checked["locate"] = options.choice("locate", settings["locate"], ("camera",))
   if "damping" in settings:
     checked["damping"] = options.real("damping", settings["damping"], *_DAMPING_RANGE)
   checked["timing_params"] = {k: options.timing_param(k, v) for k, v in settings.items()

@@ -86,3 +86,28 @@ def _joint_move(q_start, q_end):
   law = lookahead.time_law(arc, lookahead.forward_backward(arc, caps, _JOINT_ACCEL_RADPS2),
                            _JOINT_SMOOTHING_S)
   return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end), law=law)
+
+
+def carried_plan(plan, offset, pivot_xy, surface, pen_mode, kinematics, clock_s):
+  """The episode's `plan` for a surface found moved by `offset`: every stroke carried with it.
+
+  The strokes keep their timing (a rigid motion keeps lengths and turns);
+  the approach and the return are solved again for the carried first and
+  last points.
+
+  Args:
+    plan: the `plan.Plan` from `plan_episode`.
+    offset: the `offset.SurfaceOffset` the surface was found at.
+    pivot_xy: (x, y) the yaw turns about, m.
+    surface: the surface where it was found (for the pen axis there).
+    pen_mode: one of `PEN_MODES`.
+    kinematics: function q -> (tip_pos, jac_pos, pen_axis, jac_rot).
+    clock_s: the control step, s.
+  """
+  strokes = [plan_lib.PathMove(points=offset.apply(m.points, pivot_xy), law=m.law,
+                               pen_down=m.pen_down) for m in plan.moves[1:-1]]
+  start, end = strokes[0].start, strokes[-1].end
+  q_first = ik_lib.solve(kinematics, ik_lib.REST_POSE, start, pen_axes(pen_mode, surface, start))
+  q_last = ik_lib.solve(kinematics, q_first, end, pen_axes(pen_mode, surface, end))
+  return plan_lib.Plan([_joint_move(ur5e.START_POSE, q_first), *strokes,
+                        _joint_move(q_last, ur5e.START_POSE)], clock_s=clock_s)

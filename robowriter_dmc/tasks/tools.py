@@ -38,8 +38,8 @@ class Ballpoint:
   def bind(self, physics):
     """Caches what the tool reads of a (newly compiled) physics."""
 
-  def reset(self):
-    """Forgets the last episode."""
+  def reset(self, surface):
+    """Forgets the last episode; `surface` is where this one's plan writes."""
 
   def command(self, sample, time_s):
     """The plan's `sample` at `time_s`, as the controller should follow it."""
@@ -72,6 +72,9 @@ class Brush(Ballpoint):
     self._depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
                                         ticks["pen_down"] & ticks["cartesian"], surface)
     self._surface, self._step_s = surface, step_s
+
+  def reset(self, surface):
+    self._surface = surface
 
   def command(self, sample, time_s):
     tick = int(round(time_s / self._step_s))
@@ -113,14 +116,15 @@ class SprungNib(Ballpoint):
     self.setpoint_n = setpoint_n
     self._force = force_lib.NormalForceController(setpoint_n, pen_lib.NIB_STIFFNESS_NPM, step_s)
     self._wrench = np.zeros(6)
-    self.reset()
+    self.reset(surface)
 
   def bind(self, physics):
     self._model, self._data = physics.model.ptr, physics.data.ptr
     self._nib_geom = int(physics.bind(self._pen.nib_geom).element_id)
     self._nib_qpos = int(physics.bind(self._pen.nib_joint).qposadr)
 
-  def reset(self):
+  def reset(self, surface):
+    self._surface = surface
     self._force.reset()
     self.force_n = 0.0
     self._was_down = False

@@ -33,6 +33,8 @@ from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
 from robowriter_dmc.entities import ur5e
+from robowriter_dmc.physical import locate as locate_lib
+from robowriter_dmc.physical import offset as offset_lib
 from robowriter_dmc.tasks import actions
 from robowriter_dmc.tasks import controller as controller_lib
 from robowriter_dmc.tasks import episode
@@ -45,6 +47,7 @@ from robowriter_dmc.tasks import tools
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
 PEN_MODES = (*episode.PEN_MODES, "brush")
 CONTROLLERS = ("builtin", "external")
+LOCATE_MODES = (None, "camera")
 # "Back at the start pose and still": the episode ends within these.
 _AT_REST_RAD = 2e-3
 _AT_REST_RADPS = 5e-3
@@ -87,6 +90,9 @@ class WritingTask(composer.Task):
       from the contact (`tools.SprungNib`). The observation `pen_force`
       gives the force.
     pen_force_n: the pen force to hold in the contact mode, N.
+    locate: None, or "camera" (plane tasks): at each episode's start the
+      task renders its `top_down` camera, finds the sheet in the image
+      (`locate.find_sheet`) and writes on it where it lies.
 
   Raises:
     ValueError: for text that cannot be written (empty, unknown characters,
@@ -96,9 +102,14 @@ class WritingTask(composer.Task):
   def __init__(self, text, surface, area=None, timing="blended", timing_params=None,
                pen="vertical", lift_m=0.05, damping=0.1, font=None, height_m=None, wrap=False,
                controller="builtin", surface_offset=None, surface_jitter=False, contact=False,
-               pen_force_n=1.0):
+               pen_force_n=1.0, locate=None):
     if pen not in PEN_MODES:
       raise ValueError(f"pen must be one of {PEN_MODES}, got {pen!r}")
+    if locate not in LOCATE_MODES:
+      raise ValueError(f"locate must be one of {LOCATE_MODES}, got {locate!r}")
+    if locate and not isinstance(surface, surfaces.Plane):
+      raise ValueError("locate='camera' finds a flat sheet: it takes the plane tasks only")
+    self._locate = locate
     if controller not in CONTROLLERS:
       raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
     self._pen_mode = pen
@@ -137,14 +148,16 @@ class WritingTask(composer.Task):
     # Building it here reports unreachable text before any episode runs.
     scratch = mjcf.Physics.from_mjcf_model(self._arena.mjcf_model)
     self._kinematics = pen_kinematics.PenKinematics(scratch, self._arm.joints, self._pen.tip_site)
-    self._plan = episode.plan_episode(self._layout, surface, self._axis_mode, policy,
-                                      self._kinematics.at, lift_m=lift_m,
-                                      clock_s=CONTROL_TIMESTEP_S)
+    self._planned = episode.plan_episode(self._layout, surface, self._axis_mode, policy,
+                                         self._kinematics.at, lift_m=lift_m,
+                                         clock_s=CONTROL_TIMESTEP_S)
+    self._plan = self._planned  # this episode's: carried to where the sheet was found
+    self._located = None
     self._contact = contact
     if contact:
       self._tool = tools.SprungNib(self._pen, surface, pen_force_n, CONTROL_TIMESTEP_S)
     elif pen == "brush":
-      self._tool = tools.Brush(self._plan, surface, CONTROL_TIMESTEP_S)
+      self._tool = tools.Brush(self._planned, surface, CONTROL_TIMESTEP_S)
     else:
       self._tool = tools.Ballpoint()
     self._bound_physics = None
@@ -187,9 +200,12 @@ class WritingTask(composer.Task):
     if self._bound_physics is not physics:
       self._bind(physics)
     self._placement.new_episode(physics, self._prop, self._watch, random_state)
+    written_on = self._surface
+    if self._locate:
+      written_on = self._find_sheet(physics)
     self._recorder.clear()
     self._watch.reset()
-    self._tool.reset()
+    self._tool.reset(written_on)
     self._done = False
     self._fault = None
     self._update_target(0.0)
@@ -299,6 +315,11 @@ class WritingTask(composer.Task):
     return self._placement.surface
 
   @property
+  def located_offset(self):
+    """With `locate`, the `offset.SurfaceOffset` the camera found this episode; else None."""
+    return self._located
+
+  @property
   def surface_offset(self):
     """This episode's `offset.SurfaceOffset` of the surface from where it is planned."""
     return self._placement.offset
@@ -309,7 +330,7 @@ class WritingTask(composer.Task):
 
   def expected_polylines(self):
     """The planned pen-down polylines carried with the surface: where the ink belongs, (N, 3)."""
-    return [self._placement.carried(p) for p in self._plan.pen_down_polylines()]
+    return [self._placement.carried(p) for p in self._planned.pen_down_polylines()]
 
   @property
   def pen_force_setpoint_n(self):
@@ -388,8 +409,9 @@ class WritingTask(composer.Task):
     return self._tool.ink_points(tip, distance, self._placement.surface), width
 
   def plan_polylines(self):
-    """The planned pen-down polylines, (N, 3) arrays in the world frame."""
-    return self._plan.pen_down_polylines()
+    """The planned pen-down polylines, (N, 3) arrays in the world frame (for the surface
+    where it is planned; `expected_polylines` carries them to where it lies)."""
+    return self._planned.pen_down_polylines()
 
   # -- Internals --------------------------------------------------------------
 
@@ -413,6 +435,24 @@ class WritingTask(composer.Task):
     self._model = physics.model.ptr
     self._data = physics.data.ptr
     self._bound_physics = physics
+
+  def _find_sheet(self, physics):
+    """Finds the sheet in the `top_down` camera's image and carries the plan there.
+
+    Returns:
+      The surface where the sheet was found.
+    """
+    physics.forward()
+    x_min, y_min, x_max, y_max = self._sheet_bounds
+    height = self._surface.height_m
+    pose, _ = locate_lib.locate(physics, (x_max - x_min, y_max - y_min), height)
+    cx, cy = self._area.centre
+    self._located = offset_lib.SurfaceOffset(pose.x_m - cx, pose.y_m - cy, pose.z_m - height,
+                                             pose.yaw_rad)
+    found = self._located.moved(self._surface, self._area.centre)
+    self._plan = episode.carried_plan(self._planned, self._located, self._area.centre, found,
+                                      self._axis_mode, self._kinematics.at, CONTROL_TIMESTEP_S)
+    return found
 
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
