@@ -68,9 +68,8 @@ class _Replay:
     self.task, self.steps = task, 0
 
   def inked_since(self, step):
-    tip, inked = self.task.inked_since(step)[:2]
     keep = max(0, self.steps - step)
-    return tip[:keep], inked[:keep]
+    return tuple(field[:keep] for field in self.task.inked_since(step))
 
 
 def _pieces(polylines, surface, piece_m=1e-3, lift_m=3e-4, most=60000):

@@ -9,6 +9,9 @@ import math
 
 import numpy as np
 
+_UP = np.array([0.0, 0.0, 1.0])
+_UP.flags.writeable = False
+
 
 @dataclasses.dataclass(frozen=True)
 class Plane:
@@ -23,6 +26,11 @@ class Plane:
   def normal(self, points):
     """(N, 3) unit normals at the points, pointing to the pen's side."""
     return np.tile([0.0, 0.0, 1.0], (len(np.atleast_2d(points)), 1))
+
+  def normal_at(self, point):
+    """(3,) the unit normal at one (3,) point: `normal` for the per-step case."""
+    del point
+    return _UP
 
   def signed_distance(self, points):
     """(N,) metres above the surface (negative below it) of (N, 3) points;
@@ -82,6 +90,12 @@ class Sphere:
     """(N, 3) unit normals at the points, pointing to the pen's side."""
     offset = np.atleast_2d(points) - np.asarray(self.centre, dtype=float)
     return self._side * offset / np.linalg.norm(offset, axis=1, keepdims=True)
+
+  def normal_at(self, point):
+    """(3,) the unit normal at one (3,) point: `normal` for the per-step case."""
+    (x, y, z), (cx, cy, cz) = point.tolist(), self.centre
+    scale = self._side / math.sqrt((x - cx)**2 + (y - cy)**2 + (z - cz)**2)
+    return np.array([(x - cx) * scale, (y - cy) * scale, (z - cz) * scale])
 
   def signed_distance(self, points):
     """(N,) metres from the surface of (N, 3) points, positive on the pen's side;

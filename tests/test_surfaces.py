@@ -48,6 +48,8 @@ def test_points_above_the_surface_are_positive_along_the_normal(surface):
   assert np.all(normals[:, 2] > 0.9)  # the pen's side is up
   np.testing.assert_allclose(surface.signed_distance(on + 0.01 * normals), 0.01, atol=1e-9)
   np.testing.assert_allclose(surface.signed_distance(on - 0.002 * normals), -0.002, atol=1e-9)
+  for point, normal in zip(on + 0.003 * normals, normals):  # the one-point form agrees
+    np.testing.assert_allclose(surface.normal_at(point), normal, atol=1e-12)
 
 
 def test_sphere_rejects_points_beyond_its_radius():

@@ -10,6 +10,7 @@ import os
 import tempfile
 
 import imageio.v3 as iio
+from matplotlib import collections
 from matplotlib import figure as figure_lib
 from matplotlib import patches
 import numpy as np
@@ -89,7 +90,14 @@ def save_json(data, path):
 
 
 def plot_paper(task, path, title=None):
-  """Draws the ink seen from above, over the planned strokes and the area, to `path`."""
+  """Draws the ink seen from above, at its widths, over the planned strokes and the area, to `path`.
+
+  A stroke 6 mm wide is 6 mm of the picture's paper wide; the narrowest line
+  is `_PAPER_MIN_INK_PT` (a 0.5 mm ballpoint line is thinner than that). A
+  brush's planned strokes are drawn as thin lines, so its thick and thin show
+  over them, and its thinnest ink as it is.
+  """
+  is_brush = task.pen_mode == "brush"
   # A bare Figure, not pyplot: drawing a file must not change a notebook's backend.
   figure = figure_lib.Figure(figsize=(10, 5.6), dpi=120)
   axes = figure.subplots()
@@ -99,9 +107,11 @@ def plot_paper(task, path, title=None):
                                    ls="--"))
   axes.add_patch(patches.Circle((0, 0), area.min_base_distance_m, color="0.9", zorder=0))
   for polyline in task.plan_polylines():
-    axes.plot(polyline[:, 0], polyline[:, 1], color="0.8", lw=4, solid_capstyle="round")
-  for polyline in task.ink_polylines():
-    axes.plot(polyline[:, 0], polyline[:, 1], color="#141a73", lw=1.4, solid_capstyle="round")
+    axes.plot(polyline[:, 0], polyline[:, 1], color="0.75", lw=0.8 if is_brush else 4,
+              solid_capstyle="round")
+  pieces, widths = ink_pieces(task.ink_polylines(), task.ink_widths())
+  ink = axes.add_collection(collections.LineCollection(pieces, colors="#141a73",
+                                                       capstyle="round", joinstyle="round"))
   axes.set_aspect("equal")
   axes.set_xlim(area.x_min_m - 0.03, area.x_max_m + 0.03)
   axes.set_ylim(area.y_min_m - 0.03, area.y_max_m + 0.03)
@@ -109,5 +119,31 @@ def plot_paper(task, path, title=None):
   axes.set_ylabel("y (m)")
   axes.set_title(title or "ink (dark) over the planned strokes (grey), seen from above")
   figure.tight_layout()
+  axes.apply_aspect()  # the axes' final box: its scale in points per metre
+  origin, metre = axes.transData.transform([[0.0, 0.0], [1.0, 0.0]])
+  points_per_m = (metre - origin)[0] * 72 / figure.dpi
+  ink.set_linewidths(np.maximum(widths * points_per_m, 0.0 if is_brush else _PAPER_MIN_INK_PT))
   with atomic_path(path) as temporary:
     figure.savefig(temporary, format=os.path.splitext(path)[1][1:] or "png")
+
+
+# The paper picture's narrowest ink line, points; a run of ink is drawn in
+# pieces, each of one width, where its width changes by more than a step.
+_PAPER_MIN_INK_PT = 1.4
+_PAPER_WIDTH_STEP_M = 2.5e-4
+
+
+def ink_pieces(polylines, widths):
+  """The ink seen from above as (N, 2) polylines of about one width each, and (K,) their widths, m.
+
+  A piece ends where its run's width, in steps of `_PAPER_WIDTH_STEP_M`,
+  changes, and the next starts there: a pen's run is one piece.
+  """
+  pieces, piece_widths = [], []
+  for line, width in zip(polylines, widths):
+    level = np.round(width / _PAPER_WIDTH_STEP_M)
+    starts = np.flatnonzero(np.diff(level, prepend=np.nan))
+    for start, stop in zip(starts, np.append(starts[1:], len(line) - 1)):
+      pieces.append(line[start:stop + 1, :2])
+      piece_widths.append(width[start:stop + 1].mean())
+  return pieces, np.array(piece_widths)

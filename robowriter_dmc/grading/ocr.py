@@ -15,9 +15,12 @@ import collections
 import shutil
 import subprocess
 
+from matplotlib import collections as collections_lib
 from matplotlib import figure as figure_lib
 from matplotlib.backends import backend_agg
 import numpy as np
+
+from robowriter_dmc.grading import export
 
 # Stroke width as a fraction of the cap height, and the scales (capital height
 # in pixels) read: Tesseract does best with capitals 40-64 pixels tall.
@@ -28,13 +31,15 @@ _BORDER_CAPS = 1.0
 _LANGUAGES = "eng+chi_sim"
 
 
-def ink_image(polylines, cap_height_m, pixels_per_cap=_PIXELS_PER_CAP):
+def ink_image(polylines, cap_height_m, pixels_per_cap=_PIXELS_PER_CAP, widths=None):
   """(H, W) uint8 picture of the ink seen from above: black strokes on white.
 
   Args:
     polylines: inked polylines, (N, 3) or (N, 2) arrays (x, y used), metres.
     cap_height_m: the text's cap height, which sets the scale and pen width.
     pixels_per_cap: how many pixels tall a capital is in the picture.
+    widths: the ink's widths along each polyline ((N,) arrays, m), as a
+      task's `ink_widths()`; None draws a felt pen's even line.
   """
   points = np.concatenate([p[:, :2] for p in polylines])
   low = points.min(axis=0) - _BORDER_CAPS * cap_height_m
@@ -44,10 +49,16 @@ def ink_image(polylines, cap_height_m, pixels_per_cap=_PIXELS_PER_CAP):
   canvas = backend_agg.FigureCanvasAgg(figure)
   axes = figure.add_axes((0, 0, 1, 1))
   axes.set_axis_off()
-  width_pt = _PEN_WIDTH_PER_CAP * pixels_per_cap * 72 / 100
-  for polyline in polylines:
-    axes.plot(polyline[:, 0], polyline[:, 1], color="black", lw=width_pt,
-              solid_capstyle="round", solid_joinstyle="round")
+  if widths is None:
+    width_pt = _PEN_WIDTH_PER_CAP * pixels_per_cap * 72 / 100
+    for polyline in polylines:
+      axes.plot(polyline[:, 0], polyline[:, 1], color="black", lw=width_pt,
+                solid_capstyle="round", solid_joinstyle="round")
+  else:  # as wide as the ink is: metres to points at this scale
+    pieces, piece_widths = export.ink_pieces(polylines, widths)
+    axes.add_collection(collections_lib.LineCollection(
+        pieces, colors="black", linewidths=piece_widths * pixels_per_cap / cap_height_m * 0.72,
+        capstyle="round", joinstyle="round"))
   axes.set_xlim(low[0], high[0])
   axes.set_ylim(low[1], high[1])
   canvas.draw()
@@ -86,18 +97,19 @@ def read(image, languages=_LANGUAGES, page_segmentation=6):
   return result.stdout.decode("utf-8").strip()
 
 
-def read_ink(polylines, cap_height_m, languages=_LANGUAGES):
+def read_ink(polylines, cap_height_m, languages=_LANGUAGES, widths=None):
   """What Tesseract reads in the ink: the reading most scales agree on.
 
   Args:
     polylines: inked polylines, (N, 3) or (N, 2) arrays, metres.
     cap_height_m: the text's cap height.
     languages: Tesseract language models.
+    widths: the ink's widths, as for `ink_image`.
 
   Returns:
     The text read, with its lines joined by "\n".
   """
-  readings = [read(ink_image(polylines, cap_height_m, scale), languages)
+  readings = [read(ink_image(polylines, cap_height_m, scale, widths), languages)
               for scale in _VOTING_SCALES]
   # Ties go to the reading seen first, at the smaller scale.
   return collections.Counter(readings).most_common(1)[0][0]

@@ -16,8 +16,6 @@ and figures: docs/contact.md.
 
 import dataclasses
 
-import numpy as np
-
 # The admittance's damping: seeks a missing surface at F*/b = 0.1 m/s for 1 N.
 _DAMPING_NSPM = 10.0
 # Ink and the admittance count contact from this force on.
@@ -56,6 +54,6 @@ class NormalForceController:
       # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
       error = min(max(self.setpoint_n - force_n, -self.setpoint_n), self.setpoint_n)
       rate = error / self.damping_nspm
-      self.correction_m = float(np.clip(self.correction_m + rate * self.step_s,
-                                        -self.max_correction_m, self.max_correction_m))
+      bound = self.max_correction_m  # plain floats: this runs every step
+      self.correction_m = min(max(self.correction_m + rate * self.step_s, -bound), bound)
     return self.setpoint_n / self.stiffness_npm + self.correction_m

@@ -25,8 +25,8 @@ from robowriter_dmc.tasks import ink as ink_lib
 # SprungNib: its depth fades in over this height above the surface (each
 # descent is straight down), m ...
 _FADE_M = 0.01
-# ... and is let go over this time when a stroke ends (a smoothstep), so
-# the nib leaves the paper before the hop turns sideways, s.
+# ... and the spring's share of it is let go over this time when a stroke
+# ends (a smoothstep), so the nib leaves the paper before the hop turns sideways, s.
 _RELEASE_S = 0.02
 
 
@@ -80,7 +80,7 @@ class Brush(Ballpoint):
     tick = int(round(time_s / self._step_s))
     if sample.tip_pos is None or tick >= len(self._depth) or not self._depth[tick]:
       return sample
-    normal = self._surface.normal(sample.tip_pos)[0]
+    normal = self._surface.normal_at(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
                                tip_pos=sample.tip_pos - self._depth[tick] * normal,
                                tip_vel=sample.tip_vel)
@@ -100,19 +100,25 @@ class SprungNib(Ballpoint):
   """The sprung nib in contact: its force read from MuJoCo, the plan's target pressed to hold it.
 
   The plan places the unpressed nib's end (the pen's `tip` site) on the
-  planned surface; `command` moves that target along the normal by the
-  depth the force controller asks for, faded in over the last `_FADE_M` of
-  each descent and let go over `_RELEASE_S` when a stroke ends.
+  planned surface; `command` moves that target along the pen's axis (the
+  way the nib slides, so the nib stays on its point where the surface is
+  tilted under a vertical pen) by the depth the force controller asks for,
+  faded in over the last `_FADE_M` of each descent; when a stroke ends,
+  the spring's share is let go over `_RELEASE_S`, and the surface's
+  correction fades out with the height.
 
   Args:
     pen: the sprung `entities.pen.Pen`.
-    surface: the planned `Surface` (the normal and the height come from it).
+    surface: the planned `Surface` (the height above it comes from it).
+    pen_axis: function (3,) target -> (3,) the unit pen axis held there,
+      from flange to tip.
     setpoint_n: the pen force to hold while writing, N.
     step_s: the control step, s.
   """
 
-  def __init__(self, pen, surface, setpoint_n, step_s):
+  def __init__(self, pen, surface, pen_axis, setpoint_n, step_s):
     self._pen, self._surface, self._step_s = pen, surface, step_s
+    self._pen_axis = pen_axis
     self.setpoint_n = setpoint_n
     self._force = force_lib.NormalForceController(setpoint_n, pen_lib.NIB_STIFFNESS_NPM, step_s)
     self._wrench = np.zeros(6)
@@ -140,23 +146,26 @@ class SprungNib(Ballpoint):
     if sample.tip_pos is None:
       return sample
     depth = self._force.depth(self.force_n, sample.pen_down)
+    correction = self._force.correction_m  # where the surface is; the rest is the spring's
     height = float(self._surface.signed_distance(sample.tip_pos))
-    weight = min(1.0, max(0.0, 1.0 - height / _FADE_M))
+    near = min(1.0, max(0.0, 1.0 - height / _FADE_M))
     if self._was_down and not sample.pen_down:
       self._released_s = 0.0
     self._was_down = sample.pen_down
+    pressing = 1.0
     if self._released_s is not None:
       if height > _FADE_M:  # clear of the surface: the next descent fades in again
         self._released_s = None
-      else:
+      else:  # let the spring go, quickly; the surface stays where it was found
         self._released_s += self._step_s
         u = min(1.0, self._released_s / _RELEASE_S)
-        weight *= 1.0 - u * u * (3.0 - 2.0 * u)
-    if weight == 0.0:
+        pressing = 1.0 - u * u * (3.0 - 2.0 * u)
+    offset = near * (correction + pressing * (depth - correction))
+    if offset == 0.0:
       return sample
-    normal = self._surface.normal(sample.tip_pos)[0]
+    axis = self._pen_axis(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
-                               tip_pos=sample.tip_pos - (weight * depth) * normal,
+                               tip_pos=sample.tip_pos + offset * axis,
                                tip_vel=sample.tip_vel)
 
   def touch(self, distance_m):

@@ -10,6 +10,7 @@ import robowriter_dmc
 from robowriter_dmc import geometry
 from robowriter_dmc import glyphs
 from robowriter_dmc import layout
+from robowriter_dmc import runner
 from robowriter_dmc.grading import ocr
 
 pytestmark = pytest.mark.skipif(not ocr.available(), reason="needs tesseract (make setup)")
@@ -77,3 +78,18 @@ def test_the_picture_is_black_ink_on_white():
   assert image.dtype == np.uint8 and image.ndim == 2
   assert image.max() == 255 and image.min() == 0
   assert 0.02 < (image < 128).mean() < 0.3
+
+
+def test_the_brush_reads_back_as_well_as_the_pen():
+  # Simulated, both: the brush's ink drawn at the widths it left, the pen's as a felt pen.
+  text = "张三杨天成吴梓杰你好世界机器人写字"
+  ratios = {}
+  for pen in ("vertical", "brush"):
+    env = robowriter_dmc.load("plane_text", task_kwargs={"text": text, "pen": pen})
+    runner.run_episode(env)
+    widths = env.task.ink_widths() if pen == "brush" else None
+    read = _squeeze(ocr.read_ink(env.task.ink_polylines(), env.task.layout.height_m,
+                                 languages="chi_sim", widths=widths))
+    ratios[pen] = difflib.SequenceMatcher(None, read, text).ratio()
+  assert ratios["vertical"] >= 0.75
+  assert ratios["brush"] >= ratios["vertical"] - 1.5 / len(text), ratios  # a character at most

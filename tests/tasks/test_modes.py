@@ -1,0 +1,61 @@
+"""Each mode of the physical pen runs the four tasks to their end, and the brief still holds.
+
+Brush and contact keep every requirement (start and end pose, the area, the
+lift on travel, the plane_name time, joint speed, tracking) and, with
+contact, the force. With the surface jittered, force feedback finds its
+height on both surfaces; on the plane the camera finds the sheet too, and
+everything holds again.
+"""
+
+import functools
+
+import pytest
+
+import robowriter_dmc
+from robowriter_dmc import runner
+from robowriter_dmc.grading import checks
+from robowriter_dmc.grading import report
+
+_TEXT = {"plane_text": "Hi UR5e", "sphere_text": "Hi UR5e"}  # the *_name tasks: the fixed content
+_MODES = {
+    "brush": dict(pen="brush"),
+    "contact": dict(contact=True),
+    "jitter_contact": dict(contact=True, surface_jitter=True, random=11),
+}
+
+
+@functools.lru_cache(maxsize=None)
+def _finished(task_name, mode):
+  kwargs = dict(_MODES[mode])
+  if task_name in _TEXT:
+    kwargs["text"] = _TEXT[task_name]
+  if mode == "jitter_contact" and task_name.startswith("plane"):
+    kwargs["locate"] = "camera"
+  env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
+  runner.run_episode(env)
+  return env
+
+
+@pytest.mark.parametrize("mode", ["brush", "contact"])
+@pytest.mark.parametrize("task_name", robowriter_dmc.ALL_TASKS)
+def test_every_requirement_holds(task_name, mode):
+  env = _finished(task_name, mode)
+  failed = [c for c in checks.check_episode(env.task, task_name) if not c.passed]
+  assert not failed, failed
+  assert report.evaluate(env.task)["ink_coverage"] >= 0.98
+
+
+@pytest.mark.parametrize("task_name", robowriter_dmc.ALL_TASKS)
+def test_a_jittered_surface_is_found_and_written_on(task_name):
+  env = _finished(task_name, "jitter_contact")
+  result = {c.name: c for c in checks.check_episode(env.task, task_name)}
+  always = ("start_pose", "end_pose", "finished", "pen_lifted_on_travel", "joint_speed",
+            "pen_force", "pen_on_surface")
+  if task_name.startswith("plane"):  # the camera found the sheet: everything holds
+    always = tuple(result)
+  failed = [result[name] for name in always if not result[name].passed]
+  assert not failed, failed
+  assert env.task.surface_offset.dz_m != 0.0
+  figures = report.evaluate(env.task)
+  if task_name.startswith("plane"):
+    assert figures["ink_coverage"] >= 0.98 and figures["ink_on_sheet_error_max_mm"] <= 2.0
