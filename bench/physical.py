@@ -34,7 +34,7 @@ _CASES = (
     ("plane_name", {}),
     ("plane_name", {"pen": "brush"}),
     ("plane_name", {"contact": True}),
-    ("plane_name", {"surface_offset": (0.0, 0.0, 0.005, 0.0)}),
+    ("plane_name", {"surface_offset": (0.0, 0.0, 0.004, 0.0)}),
     ("plane_name", {"contact": True, "surface_offset": (0.0, 0.0, 0.01, 0.0)}),
     ("plane_name", {"contact": True, "surface_offset": (0.0, 0.0, -0.01, 0.0)}),
     ("plane_name", {"surface_offset": (0.02, -0.02, 0.0, -_YAW)}),

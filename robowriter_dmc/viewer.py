@@ -69,9 +69,12 @@ def add_arguments(parser):
                       help="close the window when the episode ends (default: wait for you to)")
   parser.add_argument("--hold-s", type=float, default=0.0, metavar="SECONDS",
                       help="with --close-at-end, show the last frame this long first (default 0)")
+  parser.add_argument("--pen", help="vertical (the default), normal, or brush, as in `run`")
+  parser.add_argument("--contact", action="store_true",
+                      help="a sprung nib that touches the surface, as in `run`")
   # The rest of `cli._task_kwargs`'s keys: `run`'s other task flags, at their defaults.
   parser.set_defaults(radius=None, timing=None, convex=False, font=None, height=None,
-                      wrap=False)
+                      wrap=False, pen_force=None, surface_offset=None, locate=None)
 
 
 def main(args):
