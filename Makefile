@@ -36,7 +36,7 @@ student-notebooks: setup
 	$(BIN)/python -m robowriter_dmc.exercises.student notebooks out/student
 
 # The benchmarks (not timed tests): bench-only packages, then the tables of
-# docs/motion.md, docs/control.md and README.md.
+# docs/motion.md, docs/control.md, docs/contact.md and README.md.
 bench: setup
 	$(BIN)/pip install --quiet --disable-pip-version-check -r bench/environment.txt
 	$(BIN)/python bench/tasks.py
@@ -46,6 +46,7 @@ bench: setup
 	$(BIN)/python examples/jacobian_transpose_policy.py
 	$(BIN)/python bench/long_text.py
 	$(BIN)/python bench/export.py
+	$(BIN)/python bench/physical.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

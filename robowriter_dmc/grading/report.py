@@ -127,9 +127,10 @@ def evaluate(task, wall_time_s=None):
       "pen_down_above_surface_max_mm": 1e3 * max(0.0, float(distance.max(initial=0.0))),
       "pen_down_below_surface_max_mm": 1e3 * max(0.0, -float(distance.min(initial=0.0))),
       "ink_coverage": ink_coverage(expected, ink),
-      # Where the ink lies on the sheet, in the sheet's own frame, from where it belongs.
+      # Where the ink lies on the sheet, seen from above in the sheet's own frame, from where
+      # it belongs (a descent's ink, 1 mm up, is where it belongs).
       "ink_on_sheet_error_max_mm": (1e3 * float(distance_to_polylines(
-          task.to_sheet_frame(ink_points), task.plan_polylines()).max())
+          task.to_sheet_frame(ink_points)[:, :2], [p[:, :2] for p in task.plan_polylines()]).max())
                                     if len(ink_points) else None),
       "pen_down_line_error_rms_mm": _rms_mm(line_error),
       "pen_down_line_error_max_mm": 1e3 * float(line_error.max(initial=0.0)),

@@ -6,18 +6,25 @@ presses with F = k d once the nib touches. The controller commands that
 depth: the spring's share F*/k for the setpoint F*, plus a correction e
 that learns where the surface really is,
 
-    de/dt = clip(F* - F, -F*, F*) / b      while writing or touching,
+    de/dt = clip(F* - F, -F*, F*) / b      while touching,
+  de/dt = v_seek                          while writing and not touching,
 
-an admittance of damping b (F measured): with no contact, the holder seeks
-the surface at F*/b; pressed too hard, it backs off, no faster. e is kept between strokes (the
+an admittance of damping b (F measured): pressed too hard, the holder backs
+off at up to F*/b; with no contact while the plan writes, it seeks the
+surface faster, at v_seek (a guarded move; after 10 ms free, so a bounce
+does not count), and the admittance takes over at the touch. e is kept between strokes (the
 surface's error stays), and held while the pen is up and free. Derivation
 and figures: docs/contact.md.
 """
 
 import dataclasses
 
-# The admittance's damping: seeks a missing surface at F*/b = 0.1 m/s for 1 N.
+# The admittance's damping: backs off at up to F*/b = 0.1 m/s for 1 N ...
 _DAMPING_NSPM = 10.0
+# ... and the speed it seeks a surface that is not there, once the nib has
+# been free this many steps while writing (a step's bounce is not a missing surface).
+_SEEK_MPS = 0.25
+_SEEK_AFTER_STEPS = 5
 # Ink and the admittance count contact from this force on.
 TOUCH_FORCE_N = 0.05
 
@@ -32,16 +39,22 @@ class NormalForceController:
     step_s: the control step, s.
     max_correction_m: the largest surface error the correction may learn, m.
     damping_nspm: the admittance's damping b, N s/m.
+    seek_mps: how fast it seeks the surface while writing without contact, m/s.
   """
   setpoint_n: float
   stiffness_npm: float
   step_s: float
   max_correction_m: float = 0.015
   damping_nspm: float = _DAMPING_NSPM
+  seek_mps: float = _SEEK_MPS
   correction_m: float = 0.0
+
+  def __post_init__(self):
+    self._free_steps = 0
 
   def reset(self):
     self.correction_m = 0.0
+    self._free_steps = 0
 
   def depth(self, force_n, pen_down):
     """The depth to press the holder past the planned surface point now, m.
@@ -50,10 +63,16 @@ class NormalForceController:
       force_n: the contact's normal force on the nib, N.
       pen_down: whether the plan is writing.
     """
-    if pen_down or force_n > TOUCH_FORCE_N:
+    rate = 0.0
+    touching = force_n > TOUCH_FORCE_N
+    self._free_steps = 0 if touching else self._free_steps + 1
+    if touching or (pen_down and self._free_steps <= _SEEK_AFTER_STEPS):
       # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
       error = min(max(self.setpoint_n - force_n, -self.setpoint_n), self.setpoint_n)
       rate = error / self.damping_nspm
+    elif pen_down:  # no contact for a while: the surface is farther than planned
+      rate = self.seek_mps
+    if rate:
       bound = self.max_correction_m  # plain floats: this runs every step
       self.correction_m = min(max(self.correction_m + rate * self.step_s, -bound), bound)
     return self.setpoint_n / self.stiffness_npm + self.correction_m

@@ -103,9 +103,9 @@ class SprungNib(Ballpoint):
   planned surface; `command` moves that target along the pen's axis (the
   way the nib slides, so the nib stays on its point where the surface is
   tilted under a vertical pen) by the depth the force controller asks for,
-  faded in over the last `_FADE_M` of each descent; when a stroke ends,
-  the spring's share is let go over `_RELEASE_S`, and the surface's
-  correction fades out with the height.
+  the spring's share faded in over the last `_FADE_M` of each descent and
+  let go over `_RELEASE_S` when a stroke ends; the surface's correction
+  fades with the height over the whole hop.
 
   Args:
     pen: the sprung `entities.pen.Pen`.
@@ -113,11 +113,12 @@ class SprungNib(Ballpoint):
     pen_axis: function (3,) target -> (3,) the unit pen axis held there,
       from flange to tip.
     setpoint_n: the pen force to hold while writing, N.
+    lift_m: the plan's pen-up height, m: the surface's correction fades over it.
     step_s: the control step, s.
   """
 
-  def __init__(self, pen, surface, pen_axis, setpoint_n, step_s):
-    self._pen, self._surface, self._step_s = pen, surface, step_s
+  def __init__(self, pen, surface, pen_axis, setpoint_n, lift_m, step_s):
+    self._pen, self._surface, self._step_s, self._lift_m = pen, surface, step_s, lift_m
     self._pen_axis = pen_axis
     self.setpoint_n = setpoint_n
     self._force = force_lib.NormalForceController(setpoint_n, pen_lib.NIB_STIFFNESS_NPM, step_s)
@@ -149,6 +150,8 @@ class SprungNib(Ballpoint):
     correction = self._force.correction_m  # where the surface is; the rest is the spring's
     height = float(self._surface.signed_distance(sample.tip_pos))
     near = min(1.0, max(0.0, 1.0 - height / _FADE_M))
+    # The correction over the whole hop: a 10 mm one faded over 10 mm doubled the lift's speed.
+    below_lift = min(1.0, max(0.0, 1.0 - height / self._lift_m))
     if self._was_down and not sample.pen_down:
       self._released_s = 0.0
     self._was_down = sample.pen_down
@@ -160,7 +163,7 @@ class SprungNib(Ballpoint):
         self._released_s += self._step_s
         u = min(1.0, self._released_s / _RELEASE_S)
         pressing = 1.0 - u * u * (3.0 - 2.0 * u)
-    offset = near * (correction + pressing * (depth - correction))
+    offset = below_lift * correction + near * pressing * (depth - correction)
     if offset == 0.0:
       return sample
     axis = self._pen_axis(sample.tip_pos)

@@ -155,7 +155,7 @@ class WritingTask(composer.Task):
     self._located = None
     self._contact = contact
     if contact:
-      self._tool = tools.SprungNib(self._pen, surface, self._pen_axis, pen_force_n,
+      self._tool = tools.SprungNib(self._pen, surface, self._pen_axis, pen_force_n, lift_m,
                                    CONTROL_TIMESTEP_S)
     elif pen == "brush":
       self._tool = tools.Brush(self._planned, surface, CONTROL_TIMESTEP_S)

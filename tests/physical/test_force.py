@@ -21,11 +21,20 @@ def test_at_the_setpoint_it_presses_the_springs_share():
   assert depth == pytest.approx(1.0 / 200.0)
 
 
-def test_without_contact_it_seeks_the_surface_at_setpoint_over_damping():
+def test_without_contact_it_seeks_the_surface_gently_then_fast():
   controller = _controller()
-  for _ in range(50):
+  gentle = _STEP_S * 1.0 / controller.damping_nspm  # F*/b a step
+  for _ in range(force._SEEK_AFTER_STEPS):  # a bounce's few steps free: the admittance's pace
     controller.depth(0.0, pen_down=True)
-  assert controller.correction_m == pytest.approx(50 * _STEP_S * 1.0 / controller.damping_nspm)
+  assert controller.correction_m == pytest.approx(force._SEEK_AFTER_STEPS * gentle)
+  before = controller.correction_m
+  for _ in range(20):  # still no surface: a guarded move toward it
+    controller.depth(0.0, pen_down=True)
+  assert controller.correction_m - before == pytest.approx(20 * _STEP_S * controller.seek_mps)
+  controller.depth(1.0, pen_down=True)  # touching: the free count starts again
+  after_touch = controller.correction_m
+  controller.depth(0.0, pen_down=True)
+  assert controller.correction_m - after_touch == pytest.approx(gentle)
 
 
 def test_an_impact_backs_it_off_no_faster_than_it_seeks():
