@@ -24,8 +24,11 @@ NIB_CONTYPE = 2
 # A ballpoint's ball rolls: the contact is frictionless (condim 1). With the
 # paper's friction (0.2 and more) the soft tangential constraint sets up a
 # stick-slip chatter at about 40 Hz that lifts the nib off a quarter of the time.
+# A stiff contact (6 ms), its impedance rising from 0.9 at the touch to 0.99 at
+# 1 mm in: with 0.99 throughout, a steady force let the penetration creep to
+# zero, and the contact dropped out for a step every 36 ms.
 CONTACT_SOLREF = (0.006, 1.0)
-CONTACT_SOLIMP = (0.99, 0.99, 0.001)
+CONTACT_SOLIMP = (0.9, 0.99, 0.001)
 CONTACT_CONDIM = 1
 
 

@@ -34,7 +34,8 @@ def test_it_holds_the_force_and_meets_the_brief(task_name):
   assert "pen_force" in result
   assert all(c.passed for c in result.values()), [c for c in result.values() if not c.passed]
   pen_force = _writing_force(env)
-  assert np.sqrt(np.mean((pen_force - 1.0)**2)) < 0.3  # RMS within 30% of the 1 N setpoint
+  # Every writing sample within 30 % of the 1 N setpoint, the worst case included.
+  assert 0.7 < pen_force.min() and pen_force.max() < 1.3, (pen_force.min(), pen_force.max())
   assert abs(pen_force.mean() - 1.0) < 0.05
   assert report.evaluate(env.task)["ink_coverage"] > 0.98
 

@@ -42,7 +42,10 @@ def test_every_requirement_holds(task_name, mode):
   env = _finished(task_name, mode)
   failed = [c for c in checks.check_episode(env.task, task_name) if not c.passed]
   assert not failed, failed
-  assert report.evaluate(env.task)["ink_coverage"] >= 0.98
+  figures = report.evaluate(env.task)
+  assert figures["ink_coverage"] >= 0.98
+  if mode == "contact":  # the worst writing sample within the +-30 % band too
+    assert 0.7 <= figures["pen_down_pen_force_min_n"] <= figures["pen_down_pen_force_max_n"] <= 1.3
 
 
 @pytest.mark.parametrize("task_name", robowriter_dmc.ALL_TASKS)
@@ -59,3 +62,6 @@ def test_a_jittered_surface_is_found_and_written_on(task_name):
   figures = report.evaluate(env.task)
   if task_name.startswith("plane"):
     assert figures["ink_coverage"] >= 0.98 and figures["ink_on_sheet_error_max_mm"] <= 2.0
+  # Once the surface is found (the first stroke's seek aside), the force stays in its band.
+  assert 0.7 <= figures["steady_pen_force_min_n"] and figures["steady_pen_force_max_n"] <= 1.3, (
+      figures["steady_pen_force_min_n"], figures["steady_pen_force_max_n"])
