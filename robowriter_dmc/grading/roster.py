@@ -2,7 +2,7 @@
 
 The header names the columns: `id` and `task` always, then any of the
 task's options (`text`, `name`, `pinyin`, `student_id`, `radius`, `convex`,
-`timing`, `font`, `height`, `wrap`) and `policy` (MODULE:FUNCTION, or
+`timing`, `font`, `height`, `wrap`, `pen`, `contact`, `pen_force`, `locate`) and `policy` (MODULE:FUNCTION, or
 FILE.py:FUNCTION with FILE relative to the roster's folder). An empty cell
 keeps the task's default. A header the batch does not know is an error for
 the whole roster; a bad cell makes only its row bad: the row keeps its error
@@ -19,10 +19,10 @@ from robowriter_dmc import suite
 
 REQUIRED_COLUMNS = ("id", "task")
 OPTION_COLUMNS = ("text", "name", "pinyin", "student_id", "radius", "convex", "timing", "font",
-                  "height", "wrap")
+                  "height", "wrap", "pen", "contact", "pen_force", "locate")
 COLUMNS = REQUIRED_COLUMNS + OPTION_COLUMNS + ("policy",)
-_NUMBER_COLUMNS = ("radius", "height")
-_FLAG_COLUMNS = {"convex": "--convex", "wrap": "--wrap"}
+_NUMBER_COLUMNS = ("radius", "height", "pen_force")
+_FLAG_COLUMNS = {"convex": "--convex", "wrap": "--wrap", "contact": "--contact"}
 _TRUE, _FALSE = ("1", "true", "yes", "y"), ("0", "false", "no", "n")
 # An id names a folder: letters (any script), digits, "_", "-" and "." inside.
 _PLAIN_ID = re.compile(r"^\w[\w.-]{0,99}$")

@@ -81,15 +81,16 @@ def test_the_picture_is_black_ink_on_white():
 
 
 def test_the_brush_reads_back_as_well_as_the_pen():
-  # Simulated, both: the brush's ink drawn at the widths it left, the pen's as a felt pen.
+  # The brush's simulated ink, drawn at the widths it left, against the pen's line (the
+  # plan drawn as a felt pen: the pen's simulated ink is within 0.03 mm of it).
   text = "张三杨天成吴梓杰你好世界机器人写字"
-  ratios = {}
-  for pen in ("vertical", "brush"):
-    env = robowriter_dmc.load("plane_text", task_kwargs={"text": text, "pen": pen})
-    runner.run_episode(env)
-    widths = env.task.ink_widths() if pen == "brush" else None
-    read = _squeeze(ocr.read_ink(env.task.ink_polylines(), env.task.layout.height_m,
-                                 languages="chi_sim", widths=widths))
-    ratios[pen] = difflib.SequenceMatcher(None, read, text).ratio()
-  assert ratios["vertical"] >= 0.75
-  assert ratios["brush"] >= ratios["vertical"] - 1.5 / len(text), ratios  # a character at most
+  polylines, height_m = _planned_ink(text)
+  pen = _squeeze(ocr.read_ink(polylines, height_m, languages="chi_sim"))
+  env = robowriter_dmc.load("plane_text", task_kwargs={"text": text, "pen": "brush"})
+  runner.run_episode(env)
+  brush = _squeeze(ocr.read_ink(env.task.ink_polylines(), env.task.layout.height_m,
+                                languages="chi_sim", widths=env.task.ink_widths()))
+  ratios = {name: difflib.SequenceMatcher(None, read, text).ratio()
+            for name, read in (("pen", pen), ("brush", brush))}
+  assert ratios["pen"] >= 0.75
+  assert ratios["brush"] >= ratios["pen"] - 1.5 / len(text), ratios  # a character at most

@@ -87,3 +87,14 @@ def test_the_spec_changes_when_the_policy_file_does(tmp_path):
   assert roster.read(path)[0].spec() == before
   policy.write_text("def make(env):\n  return print\n")
   assert roster.read(path)[0].spec() != before
+
+
+def test_the_physical_pen_has_its_columns(tmp_path):
+  rows = roster.read(_write(tmp_path, "id,task,pen,contact,pen_force,locate\n"
+                                      "ana,plane_name,brush,,,\n"
+                                      "bo,plane_text,,yes,1.5,camera\n"
+                                      "cy,plane_text,,yes,strong,\n"))
+  assert rows[0].run_arguments() == ["--pen", "brush"]
+  assert rows[1].run_arguments() == ["--contact", "--pen-force", "1.5", "--locate", "camera"]
+  assert rows[0].error is None and rows[1].error is None
+  assert "pen_force" in rows[2].error
