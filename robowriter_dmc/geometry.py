@@ -16,6 +16,12 @@ _DENSITY_PER_STEP = 8
 _MIN_DENSE_POINTS = 33
 
 
+def runs(mask):
+  """(start, stop) index pairs, in order, of the runs where the (N,) `mask` is true."""
+  edges = np.flatnonzero(np.diff(np.concatenate([[0], np.asarray(mask, bool).astype(int), [0]])))
+  return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+
+
 def bezier(control_points, t):
   """Evaluates a Bezier curve of any degree (Bernstein form).
 

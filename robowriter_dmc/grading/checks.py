@@ -23,6 +23,7 @@ from typing import Optional
 
 import numpy as np
 
+from robowriter_dmc import geometry
 from robowriter_dmc.entities import ur5e
 from robowriter_dmc.grading import report
 from robowriter_dmc.tasks import ink as ink_lib
@@ -148,9 +149,8 @@ def _longest_drag(task, record):
   """
   tip = record["tip"]
   dragging = (record["ink_width"] > 0) & (record["pen_down"] < 0.5)
-  edges = np.flatnonzero(np.diff(np.concatenate([[0], dragging.astype(int), [0]])))
   longest = 0.0
-  for start, stop in zip(edges[::2], edges[1::2]):
+  for start, stop in geometry.runs(dragging):
     sideways = np.diff(tip[start:stop, :2], axis=0)
     longest = max(longest, float(np.linalg.norm(sideways, axis=1).sum()))
   return longest

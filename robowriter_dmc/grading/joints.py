@@ -10,16 +10,11 @@ import os
 from matplotlib import figure as figure_lib
 import numpy as np
 
+from robowriter_dmc import geometry
 from robowriter_dmc.entities import ur5e
 from robowriter_dmc.grading import export
 
 _SPEED_LIMIT_RADPS = np.pi
-
-
-def _spans(mask):
-  """(start, stop) index pairs of the runs where `mask` is True."""
-  edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
-  return list(zip(edges[::2], edges[1::2]))
 
 
 def plot(task, path, title=None):
@@ -33,7 +28,7 @@ def plot(task, path, title=None):
   axes = figure.subplots(3, 1, sharex=True)
   rows = ((q, "angle (rad)"), (dq, "speed (rad/s)"), (accel, "acceleration (rad/s$^2$)"))
   for ax, (values, label) in zip(axes, rows):
-    for start, stop in _spans(down):
+    for start, stop in geometry.runs(down):
       ax.axvspan(t[start], t[stop - 1], color="0.92", lw=0)
     for j, name in enumerate(ur5e.JOINT_NAMES):
       ax.plot(t, values[:, j], lw=1.1, label=name)

@@ -68,10 +68,9 @@ def pen_force_figures(record, setpoint_n):
   nib lands and lifts.
   """
   pen_down = record["pen_down"] > 0.5
-  edges = np.flatnonzero(np.diff(np.concatenate([[0], pen_down.astype(int), [0]])))
   time = record["time"]
   steady = np.zeros_like(pen_down)
-  for start, stop in zip(edges[::2], edges[1::2]):
+  for start, stop in geometry.runs(pen_down):
     run = time[start:stop]
     steady[start:stop] = (run >= run[0] + _STEADY_S) & (run <= run[-1] - _STEADY_S)
   figures = {"pen_force_setpoint_n": setpoint_n}
@@ -103,11 +102,9 @@ def evaluate(task, wall_time_s=None):
   tip = record["tip"][pen_down]
   distance = record["surface_distance"][pen_down]
   surface_error = np.abs(distance)
-  if task.pen_mode == "brush":
-    # A brush is pressed in by design: only lifting off is an error, and the line is
-    # where its tip meets the surface.
+  if task.pen_mode == "brush":  # pressed in by design: only lifting off is an error
     surface_error = np.maximum(distance, 0.0)
-    tip = tip - distance[:, None] * task.actual_surface.normal(tip)
+  tip = task.tool_points(tip, distance)  # the line is where the tool meets the surface
   # Where the ink belongs: the plan carried with the surface (the plan itself if it has not moved).
   expected = task.expected_polylines()
   line_error = distance_to_polylines(tip, expected) if len(tip) else np.zeros(0)

@@ -22,10 +22,15 @@ import dataclasses
 
 import numpy as np
 
+from robowriter_dmc import geometry
+from robowriter_dmc import lookahead
+
 WIDTH_TIP_M = 0.001
 WIDTH_BELLY_M = 0.006
 DEPTH_BELLY_M = 0.004
 _SLOPE = (WIDTH_BELLY_M - WIDTH_TIP_M) / DEPTH_BELLY_M  # 2 tan(a)
+# A turn's rate is read over this far either side, m.
+_TURN_WINDOW_M = 0.002
 
 
 def width_from_depth(depth_m):
@@ -74,26 +79,10 @@ class BrushProfile:
       to_go = np.clip((length - arc) / tail, 0.0, 1.0)  # 1 before the tail, 0 at the end
       depth = self.tail_m + (depth - self.tail_m) * to_go
     slow = 1.0 - np.clip(np.asarray(speed_mps) / max(top_speed_mps, 1e-9), 0.0, 1.0)
-    depth = depth + self.turn_m * slow * np.clip(_turn_rate(points, arc) / self.turn_rad_per_m,
-                                                 0.0, 1.0) * (to_go if tail > 0 else 1.0)
+    turning = lookahead.curvature(points, _TURN_WINDOW_M) / self.turn_rad_per_m
+    depth = depth + self.turn_m * slow * np.clip(turning, 0.0, 1.0) * (to_go if tail > 0 else 1.0)
     depth = depth - self.fast_lift_m * (1.0 - slow)
     return np.clip(depth, 0.0, DEPTH_BELLY_M)
-
-
-def _turn_rate(points, arc, window_m=0.002):
-  """(N,) how fast the path turns, rad/m, over about `window_m` either side."""
-  n = len(points)
-  if n < 3 or arc[-1] <= 0:
-    return np.zeros(n)
-  before = np.searchsorted(arc, arc - window_m).clip(0, n - 1)
-  after = np.searchsorted(arc, arc + window_m).clip(0, n - 1)
-  incoming, outgoing = points - points[before], points[after] - points
-  norms = np.linalg.norm(incoming, axis=1) * np.linalg.norm(outgoing, axis=1)
-  cos = np.einsum("ij,ij->i", incoming, outgoing) / np.maximum(norms, 1e-18)
-  angle = np.where(norms > 0, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
-  return angle / np.maximum(arc[after] - arc[before], 1e-9)
-
-
 
 
 def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01):
@@ -116,8 +105,7 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
   depth = np.zeros(len(pen_down))
   speed = np.linalg.norm(velocity, axis=1)
   top_speed = float(speed[pen_down].max(initial=0.0))
-  edges = np.flatnonzero(np.diff(np.concatenate([[0], pen_down.astype(int), [0]])))
-  runs = list(zip(edges[::2], edges[1::2]))
+  runs = geometry.runs(pen_down)
   for start, stop in runs:
     depth[start:stop] = profile.depths(position[start:stop], speed[start:stop], top_speed)
   if not runs:
@@ -126,7 +114,6 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
   ticks = np.arange(len(depth))
   starts = np.array([s for s, _ in runs])
   stops = np.array([e for _, e in runs])
-  nearest = np.empty(len(depth))
   next_run = np.searchsorted(starts, ticks).clip(0, len(runs) - 1)
   last_run = (np.searchsorted(stops, ticks, side="right") - 1).clip(0, len(runs) - 1)
   to_next, from_last = starts[next_run] - ticks, ticks - (stops[last_run] - 1)

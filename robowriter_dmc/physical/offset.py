@@ -78,7 +78,3 @@ class SurfaceOffset:
     centre = self.apply(np.asarray(surface.centre, dtype=float), pivot_xy)
     return dataclasses.replace(surface, centre=tuple(float(c) for c in centre))
 
-
-def body_pose(offset, pivot_xy, nominal_pos=(0.0, 0.0, 0.0)):
-  """(pos, quat) of a prop body at `nominal_pos` (its frame unturned) carried by `offset`."""
-  return offset.apply(np.asarray(nominal_pos, dtype=float), pivot_xy), offset.quat

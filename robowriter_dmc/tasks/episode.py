@@ -56,11 +56,7 @@ def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s)
     timing = dataclasses.replace(
         timing, joint_speed_caps=_joint_speed_caps(layout, surface, pen_mode, kinematics))
   strokes = plan_lib.plan_strokes(layout, surface, timing, lift_m=lift_m)
-  start, end = strokes[0].start, strokes[-1].end
-  q_first = ik_lib.solve(kinematics, ik_lib.REST_POSE, start, pen_axes(pen_mode, surface, start))
-  q_last = ik_lib.solve(kinematics, q_first, end, pen_axes(pen_mode, surface, end))
-  return plan_lib.Plan([_joint_move(ur5e.START_POSE, q_first), *strokes,
-                        _joint_move(q_last, ur5e.START_POSE)], clock_s=clock_s)
+  return _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s)
 
 
 def _joint_speed_caps(layout, surface, pen_mode, kinematics):
@@ -106,6 +102,11 @@ def carried_plan(plan, offset, pivot_xy, surface, pen_mode, kinematics, clock_s)
   """
   strokes = [plan_lib.PathMove(points=offset.apply(m.points, pivot_xy), law=m.law,
                                pen_down=m.pen_down) for m in plan.moves[1:-1]]
+  return _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s)
+
+
+def _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s):
+  """The `plan.Plan` of `strokes` with the approach from and the return to the start pose."""
   start, end = strokes[0].start, strokes[-1].end
   q_first = ik_lib.solve(kinematics, ik_lib.REST_POSE, start, pen_axes(pen_mode, surface, start))
   q_last = ik_lib.solve(kinematics, q_first, end, pen_axes(pen_mode, surface, end))

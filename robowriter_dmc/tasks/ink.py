@@ -2,12 +2,14 @@
 
 Ink is honest: the task records, every step, the width of ink the tip left
 there (0 for none) from where the simulated tip really was, whatever the
-plan said. Without contact, a pen inks where its tip is within `CONTACT_M`
-of the sheet's surface (`inked`); the ink's polylines and widths are then
-the record's runs of nonzero width (`ink_runs`).
+plan said (the writing tool says how: `tools`; without contact, a pen inks
+where its tip is within `CONTACT_M` of the sheet's surface). The ink's
+polylines and widths are the record's runs of nonzero width (`ink_runs`).
 """
 
 import numpy as np
+
+from robowriter_dmc import geometry
 
 CONTACT_M = 1e-3
 # A ballpoint's line, metres.
@@ -71,24 +73,9 @@ class TipRecorder:
             for k, v in self._data.items()}
 
 
-def inked(tip, surface_distance, sheet_bounds, contact_m=CONTACT_M):
-  """(N,) whether each tip sample is on the sheet: within `contact_m` of the surface, over it.
-
-  `sheet_bounds` (x_min, y_min, x_max, y_max) are in the sheet's frame, as
-  are the tips' x and y here.
-  """
-  tip = np.asarray(tip)
-  x_min, y_min, x_max, y_max = sheet_bounds
-  return ((np.abs(np.asarray(surface_distance)) <= contact_m) &
-          (tip[:, 0] >= x_min) & (tip[:, 0] <= x_max) &
-          (tip[:, 1] >= y_min) & (tip[:, 1] <= y_max))
-
-
 def ink_runs(ink_width):
   """(start, stop) index pairs of the continuous runs of nonzero `ink_width`, in order."""
-  touching = np.asarray(ink_width) > 0
-  edges = np.flatnonzero(np.diff(np.concatenate([[0], touching.astype(int), [0]])))
-  return list(zip(edges[::2].tolist(), edges[1::2].tolist()))
+  return geometry.runs(np.asarray(ink_width) > 0)
 
 
 def ink_polylines(tip, ink_width):

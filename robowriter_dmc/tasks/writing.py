@@ -404,10 +404,18 @@ class WritingTask(composer.Task):
     tip, width = self._inked_points(step)
     return tip, width > 0, width
 
+  def tool_points(self, tip, distance_m):
+    """Where the tool meets the surface for (N, 3) recorded tips `distance_m` (N,) above it.
+
+    The tips themselves, or for a brush (pressed in by design), the tips moved
+    back onto the surface along its normal.
+    """
+    return self._tool.ink_points(tip, distance_m, self._placement.surface)
+
   def _inked_points(self, step):
-    """Where the ink lies (the tool says) and its width, for the steps from `step` on."""
+    """Where the ink lies and its width, for the steps from `step` on."""
     tip, width, distance = self._recorder.since(step, "tip", "ink_width", "surface_distance")
-    return self._tool.ink_points(tip, distance, self._placement.surface), width
+    return self.tool_points(tip, distance), width
 
   def plan_polylines(self):
     """The planned pen-down polylines, (N, 3) arrays in the world frame (for the surface

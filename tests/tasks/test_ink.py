@@ -2,7 +2,10 @@
 
 import numpy as np
 
+from robowriter_dmc import surfaces
 from robowriter_dmc.tasks import ink
+from robowriter_dmc.tasks import placement as placement_lib
+from robowriter_dmc.tasks import tools
 
 _SHEET = (-1.0, -1.0, 1.0, 1.0)
 
@@ -10,7 +13,7 @@ _SHEET = (-1.0, -1.0, 1.0, 1.0)
 def test_ink_only_where_the_tip_touched():
   tip = np.column_stack([np.linspace(0, 0.9, 10), np.zeros(10), np.zeros(10)])
   distance = np.array([0.0, 0.0005, -0.0009, 0.002, 0.0, 0.0, 0.05, 0.0, -0.0011, 0.001])
-  width = np.where(ink.inked(tip, distance, _SHEET), ink.PEN_LINE_WIDTH_M, 0.0)
+  width = np.array([tools.Ballpoint().touch(d)[0] for d in distance])
   runs = ink.ink_polylines(tip, width)
   assert [len(r) for r in runs] == [3, 2, 1, 1]
   assert ink.ink_runs(width) == [(0, 3), (4, 6), (7, 8), (9, 10)]
@@ -19,7 +22,8 @@ def test_ink_only_where_the_tip_touched():
 
 def test_no_ink_off_the_sheet_even_on_the_surface():
   tip = np.array([[0.5, 0.5, 0.0], [1.5, 0.5, 0.0], [0.5, 0.5, 0.0]])
-  assert ink.inked(tip, np.zeros(3), _SHEET).tolist() == [True, False, True]
+  placement = placement_lib.SurfacePlacement(surfaces.Plane(0.0), (0.0, 0.0), _SHEET)
+  assert [placement.on_sheet(t) for t in tip] == [True, False, True]
 
 
 def test_recorder_grows_and_returns_copies():
