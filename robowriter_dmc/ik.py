@@ -1,8 +1,9 @@
 """Differential inverse kinematics: damped least squares with null-space posture.
 
 One step maps the arm's state and Jacobians to joint velocities (rad/s) that
-move the pen tip toward its target; docs/ik.md derives it. Pure numpy: the
-caller computes positions and Jacobians (from MuJoCo, or anything else).
+move the pen tip toward its target; docs/ik.md derives it. Plain numpy (and
+LAPACK's Cholesky solve, through scipy): the caller computes positions and
+Jacobians (from MuJoCo, or anything else).
 
     e   = [v* + K_p (p* - p) ;  P K_a (a x a*)]       task-space velocity
     J   = [J_p ; P J_r]                                 P = I - a a^T
@@ -20,6 +21,7 @@ with a* and leave the spin about the pen free for the posture task.
 import dataclasses
 
 import numpy as np
+from scipy.linalg import lapack
 
 # The course brief's rest pose: elbow up, wrist down, pen over the writing area.
 REST_POSE = np.array([-1.57, -1.57, 1.57, -1.57, -1.57, 0.0])
@@ -49,6 +51,11 @@ class DifferentialIK:
   def __post_init__(self):
     if not self.damping >= 0:
       raise ValueError(f"damping must be >= 0, got {self.damping}")
+    # lambda^2 I and the vanishing damping, for the 3-row and 5-row tasks.
+    object.__setattr__(self, "_damped_identity",
+                       {n: self.damping**2 * np.eye(n) for n in (3, 5)})
+    object.__setattr__(self, "_vanishing_identity",
+                       {n: _NULL_SPACE_DAMPING * np.eye(n) for n in (3, 5)})
 
   def joint_velocity(self, q, tip_pos, jac_pos, target_pos, target_vel=None,
                      tip_axis=None, jac_rot=None, target_axis=None):
@@ -84,19 +91,28 @@ class DifferentialIK:
       (n0, n1, n2), (m0, m1, m2) = normal.tolist()
       error += [n0 * turn[0] + n1 * turn[1] + n2 * turn[2], m0 * turn[0] + m1 * turn[1] + m2 * turn[2]]
       jacobian = np.concatenate((jac_pos, normal @ jac_rot))
-    error = np.array(error)
-    # Both inverses from J J^T, in one batched solve: the damped one for the
-    # task, and one with a vanishing damping for the exact null-space
-    # projector I - J+ J.
+    # Both inverses from J J^T: the damped one for the task, and one with a
+    # vanishing damping for the exact null-space projector I - J+ J.
     gram = jacobian @ jacobian.T
     rows = len(gram)
     posture = self.posture_gain_per_s * (self.rest_pose - q)
-    systems = np.array((gram, gram))
-    diagonal = systems.reshape(2, -1)[:, ::rows + 1]
-    diagonal[0] += self.damping**2
-    diagonal[1] += _NULL_SPACE_DAMPING
-    solved = np.linalg.solve(systems, np.array((error, jacobian @ posture))[:, :, None])
-    return jacobian.T @ (solved[0, :, 0] - solved[1, :, 0]) + posture
+    task = _spd_solve(gram + self._damped_identity[rows], error)
+    null = _spd_solve(gram + self._vanishing_identity[rows], jacobian @ posture)
+    return jacobian.T @ (task - null) + posture
+
+
+def _spd_solve(matrix, rhs):
+  """x with `matrix` x = `rhs`, for a symmetric positive definite matrix.
+
+  LAPACK's Cholesky solve called directly: the controller solves two 5 x 5
+  systems every step, where `np.linalg.solve`'s checks cost three times the
+  solve. A matrix that is not positive definite (an undamped system at a
+  singularity) gets the least-squares solution.
+  """
+  _, solution, info = lapack.dposv(matrix, rhs)
+  if info:
+    return np.linalg.lstsq(matrix, rhs, rcond=None)[0]
+  return solution
 
 
 def _normal_basis(axis):
@@ -207,7 +223,7 @@ def _least_norm(jacobian, task_vector):
   """
   gram = jacobian @ jacobian.T
   gram[np.diag_indices_from(gram)] += _NULL_SPACE_DAMPING
-  return jacobian.T @ np.linalg.solve(gram, task_vector)
+  return jacobian.T @ _spd_solve(gram, task_vector)
 
 
 def _task(tip, jac_pos, axis, jac_rot, target_pos, target_axis):

@@ -157,6 +157,8 @@ class Plan:
     table = dict(move=np.zeros(ticks, int), position=np.zeros((ticks, 3)),
                  velocity=np.zeros((ticks, 3)), cartesian=np.zeros(ticks, bool),
                  pen_down=np.zeros(ticks, bool))
+    # What `locate` returns at each Cartesian tick, made once: the table's rows.
+    self._tick_samples = [None] * ticks
     for tick in range(ticks):
       k, sample = self._sample(tick * clock_s)
       table["move"][tick] = k
@@ -164,6 +166,9 @@ class Plan:
         table["cartesian"][tick] = True
         table["position"][tick], table["velocity"][tick] = sample.tip_pos, sample.tip_vel
         table["pen_down"][tick] = sample.pen_down
+        self._tick_samples[tick] = (k, PlanSample(pen_down=sample.pen_down,
+                                                  tip_pos=table["position"][tick],
+                                                  tip_vel=table["velocity"][tick]))
     return table
 
   def move_index(self, t):
@@ -179,11 +184,10 @@ class Plan:
     if self._table is not None:
       x = t / self._clock_s
       tick = int(round(x))
-      table = self._table
-      if abs(x - tick) < 1e-6 and tick < len(table["move"]) and table["cartesian"][tick]:
-        return int(table["move"][tick]), PlanSample(
-            pen_down=bool(table["pen_down"][tick]), tip_pos=table["position"][tick],
-            tip_vel=table["velocity"][tick])
+      if abs(x - tick) < 1e-6 and 0 <= tick < len(self._tick_samples):
+        found = self._tick_samples[tick]
+        if found is not None:
+          return found
     return self._sample(t)
 
   def _sample(self, t):

@@ -34,7 +34,12 @@ _TURN_WINDOW_M = 0.002
 
 
 def width_from_depth(depth_m):
-  """The ink's width (m) for the brush pressed `depth_m` past its tip (<= 0: just touching)."""
+  """The ink's width (m) for the brush pressed `depth_m` past its tip (<= 0: just touching).
+
+  Takes an array, or a float (the per-step case, in plain floats).
+  """
+  if isinstance(depth_m, float):
+    return min(WIDTH_TIP_M + _SLOPE * max(depth_m, 0.0), WIDTH_BELLY_M)
   depth = np.maximum(np.asarray(depth_m, dtype=float), 0.0)
   return np.minimum(WIDTH_TIP_M + _SLOPE * depth, WIDTH_BELLY_M)
 

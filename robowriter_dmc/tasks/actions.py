@@ -47,7 +47,7 @@ def action_spec(external, joint_names):
 def checked(action, spec):
   """The action as (6,) float64 within `spec` (clipped), or a ValueError saying what is wrong."""
   if isinstance(action, np.ndarray) and action.dtype == np.float64 and action.shape == (6,):
-    if not action.any():  # zeros, the common case: finite and within any bounds
+    if not np.count_nonzero(action):  # zeros, the common case: finite and within any bounds
       return action
     array = action
   else:

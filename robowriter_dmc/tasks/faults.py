@@ -78,11 +78,13 @@ class FaultWatch:
     self._thickness_m = thickness_m
     self._geom_ids = np.asarray(physics.bind(arm_geoms).element_id)
     self._names = [physics.model.id2name(int(i), "geom") for i in self._geom_ids]
-    self._radius = model.geom_size[self._geom_ids, 0]
+    # Each geom's radius, at its two ends and its centre (the points checked).
+    self._radius = np.tile(model.geom_size[self._geom_ids, 0], 3)
     self._half_length = np.where(
         np.isin(model.geom_type[self._geom_ids],
                 (mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_CYLINDER)),
         model.geom_size[self._geom_ids, 1], 0.0)
+    self._reach = model.geom_size[self._geom_ids, 0] + self._half_length  # centre to farthest point
     self._qpos_index = qpos_index
     # A copy of the model in which only the arm's and pen's geoms collide.
     self._collision_model = model.__copy__()
@@ -151,10 +153,14 @@ class FaultWatch:
 
   def _body_fault(self, data, time_s):
     centre = data.geom_xpos[self._geom_ids]
+    # Mostly the arm is clear: no point of a geom is nearer the surface than its
+    # centre less its reach (a signed distance changes at most 1 m per m).
+    if (self._reach - self._surface.signed_distance(centre)).max() <= _BODY_TOLERANCE_M:
+      return None
     axis = data.geom_xmat[self._geom_ids][:, 2::3]  # the geom frame's z axis (a column)
     offsets = self._half_length[:, None] * axis
     points = np.concatenate([centre - offsets, centre, centre + offsets])
-    radius = np.tile(self._radius, 3)
+    radius = self._radius
     depth = radius - self._surface.signed_distance(points)  # > 0: inside the material
     inside = ((depth > _BODY_TOLERANCE_M) & (depth < self._thickness_m + 2 * radius) &
               self._over_material(points, _BASE_CLEARANCE_M))
@@ -180,5 +186,5 @@ class FaultWatch:
     mujoco.mj_kinematics(self._collision_model, data)
     mujoco.mj_collision(self._collision_model, data)
     contacts = data.contact
-    return [tuple(sorted(int(g) for g in pair))
-            for pair, dist in zip(contacts.geom, contacts.dist) if dist < -tolerance_m]
+    overlapping = contacts.geom[contacts.dist < -tolerance_m]
+    return [tuple(pair) for pair in np.sort(overlapping, axis=1).tolist()]

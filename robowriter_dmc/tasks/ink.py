@@ -15,10 +15,25 @@ CONTACT_M = 1e-3
 # A ballpoint's line, metres.
 PEN_LINE_WIDTH_M = 5e-4
 _INITIAL_CAPACITY = 4096
+# The recorded fields and their widths, in the order `TipRecorder.append` takes them.
+_FIELD_WIDTHS = dict(time=1, tip=3, target=3, pen_down=1, move=1, surface_distance=1,
+                     pen_axis=3, joint_pos=6, joint_vel=6, ink_width=1, press=1, pen_force=1)
+
+
+def _field_columns(widths):
+  """Each field's columns in a row (an index for width 1, flattened, else a slice), and the width."""
+  columns, start = {}, 0
+  for name, width in widths.items():
+    columns[name] = start if width == 1 else slice(start, start + width)
+    start += width
+  return columns, start
+
+
+_COLUMNS, _ROW_WIDTH = _field_columns(_FIELD_WIDTHS)
 
 
 class TipRecorder:
-  """Grows arrays of per-step samples of the tip and the arm.
+  """Grows a table of per-step samples of the tip and the arm, a row a step.
 
   Fields: time (s), tip (m, world), target (m, the planned tip position),
   pen_down (the plan's flag), move (index of the plan's move under way),
@@ -30,31 +45,22 @@ class TipRecorder:
   contact).
   """
 
-  _WIDTHS = dict(time=1, tip=3, target=3, pen_down=1, move=1, surface_distance=1, pen_axis=3,
-                 joint_pos=6, joint_vel=6, ink_width=1, press=1, pen_force=1)
-
   def __init__(self):
     self.clear()
 
   def clear(self):
     self._size = 0
-    self._capacity = _INITIAL_CAPACITY
-    self._data = {k: np.zeros((_INITIAL_CAPACITY, w)) for k, w in self._WIDTHS.items()}
-    self._columns = [self._data[k] for k in self._WIDTHS]
+    self._rows = np.zeros((_INITIAL_CAPACITY, _ROW_WIDTH))
 
   def append(self, time, tip, target, pen_down, move, surface_distance, pen_axis, joint_pos,
              joint_vel, ink_width=0.0, press=0.0, pen_force=0.0):
-    """Records one step (the fields above, in that order)."""
-    if self._size == self._capacity:
-      self._data = {k: np.concatenate([v, np.zeros_like(v)]) for k, v in self._data.items()}
-      self._columns = [self._data[k] for k in self._WIDTHS]
-      self._capacity *= 2
-    row = self._size
-    for column, value in zip(self._columns, (time, tip, target, pen_down, move, surface_distance,
-                                             pen_axis, joint_pos, joint_vel, ink_width, press,
-                                             pen_force)):
-      column[row] = value
-    self._size = row + 1
+    """Records one step: the fields above, in that order (the vectors as numpy arrays)."""
+    if self._size == len(self._rows):
+      self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
+    self._rows[self._size] = [time, *tip.tolist(), *target.tolist(), pen_down, move,
+                              surface_distance, *pen_axis.tolist(), *joint_pos.tolist(),
+                              *joint_vel.tolist(), ink_width, press, pen_force]
+    self._size += 1
 
   def __len__(self):
     return self._size
@@ -64,13 +70,11 @@ class TipRecorder:
 
     Valid until the next `append`: for reading the newest samples cheaply.
     """
-    return tuple(self._data[k][start:self._size, 0] if self._WIDTHS[k] == 1
-                 else self._data[k][start:self._size] for k in fields)
+    return tuple(self._rows[start:self._size, _COLUMNS[k]] for k in fields)
 
   def arrays(self):
     """A dict of the recorded fields, each (steps, width); width-1 fields flattened."""
-    return {k: (v[:self._size, 0] if self._WIDTHS[k] == 1 else v[:self._size]).copy()
-            for k, v in self._data.items()}
+    return {k: self._rows[:self._size, columns].copy() for k, columns in _COLUMNS.items()}
 
 
 def ink_runs(ink_width):

@@ -70,7 +70,7 @@ class Brush(Ballpoint):
   def __init__(self, plan, surface, step_s):
     ticks = plan.table()
     self._depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
-                                        ticks["pen_down"] & ticks["cartesian"], surface)
+                                        ticks["pen_down"] & ticks["cartesian"], surface).tolist()
     self._surface, self._step_s = surface, step_s
 
   def reset(self, surface):
@@ -89,7 +89,7 @@ class Brush(Ballpoint):
     if distance_m > ink_lib.CONTACT_M:
       return 0.0, 0.0, 0.0
     press = max(0.0, -distance_m)
-    return float(brush_lib.width_from_depth(press)), press, 0.0
+    return brush_lib.width_from_depth(press), press, 0.0
 
   def ink_points(self, tip, distance_m, surface):
     """Where the brush meets the surface: the tips moved back onto it along the normal."""

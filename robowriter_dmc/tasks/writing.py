@@ -220,9 +220,7 @@ class WritingTask(composer.Task):
     else:
       sample = self._tool.command(self._sample, data.time)
       joint_vel = self._controller.joint_velocity(self._model, data, sample)
-      ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s)
-      if action.any():
-        ctrl += action
+      ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s) + action
     data.ctrl[self._actuator_ids] = ctrl
     if self._contact:  # what the nib touches, under it
       nib = data.site_xpos[self._tip_site_id]

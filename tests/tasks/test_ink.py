@@ -29,8 +29,9 @@ def test_no_ink_off_the_sheet_even_on_the_surface():
 def test_recorder_grows_and_returns_copies():
   recorder = ink.TipRecorder()
   for k in range(5000):  # past the initial capacity
-    recorder.append(time=k * 0.002, tip=[k, 0, 0], target=[0, 0, 0], pen_down=1.0, move=0,
-                    surface_distance=0.0, pen_axis=[0, 0, -1], joint_pos=np.zeros(6), joint_vel=np.zeros(6))
+    recorder.append(time=k * 0.002, tip=np.array([k, 0, 0]), target=np.zeros(3), pen_down=1.0,
+                    move=0, surface_distance=0.0, pen_axis=np.array([0, 0, -1]),
+                    joint_pos=np.zeros(6), joint_vel=np.zeros(6))
   arrays = recorder.arrays()
   assert len(recorder) == 5000 and arrays["tip"].shape == (5000, 3)
   assert arrays["time"].shape == (5000,) and arrays["tip"][-1, 0] == 4999
