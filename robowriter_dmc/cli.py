@@ -47,8 +47,9 @@ def _parse(argv):
   run.add_argument("--contact", action="store_true",
                    help="a sprung nib that touches the surface, its force held (see --pen-force)")
   run.add_argument("--pen-force", type=float, help="the pen force with --contact, N (default 1)")
-  run.add_argument("--surface-offset", metavar="DX,DY,DZ,YAW",
-                   help="the sheet or sphere lies moved from the plan's: m, m, m, rad")
+  run.add_argument("--surface-offset", metavar="DX,DY,DZ,YAW[,DR]",
+                   help="the sheet or sphere lies moved from the plan's: m, m, m, rad; DR, the "
+                        "sphere's radius change, m (sphere tasks)")
   run.add_argument("--locate", help="camera: find the sheet in the camera image first (plane)")
   run.add_argument("--policy", metavar="MODULE:FUNCTION",
                    help="drive the arm with a policy (the external mode): FUNCTION(env) returns "

@@ -109,8 +109,10 @@ _SETTINGS = {
     "height": "cap height in metres (default: as large as fits, at most 0.06)",
     "wrap": "break lines at spaces to fit the area (default False)",
     "damping": "the IK's damped-least-squares lambda (default 0.1)",
-    "surface_offset": "(dx, dy, dz, yaw) in m, m, m, rad: the sheet or sphere lies moved from "
-                      "where the plan assumes, the yaw about the writing area's centre",
+    "surface_offset": "(dx, dy, dz, yaw[, dr]) in m, m, m, rad[, m]: the sheet or sphere lies "
+                      "moved from where the plan assumes, the yaw about the writing area's "
+                      "centre; dr (sphere tasks only) changes the radius about the sphere's "
+                      "point there",
     "surface_jitter": "draw a new surface offset each episode from `random` (default False)",
     "contact": "the sprung nib touches the surface for real and a force controller holds "
                "pen_force (default False: the kinematic pen)",
@@ -122,10 +124,15 @@ _SETTINGS = {
 _PEN_FORCE_RANGE_N = (0.2, 1.8)
 # surface_offset's bounds: beyond them the text leaves the sheet or the arm's reach.
 _OFFSET_RANGE = ((0.1, "m"), (0.1, "m"), (0.05, "m"), (0.5, "rad"))
+# Its radius change's, m. The point under the area's centre stays put; at the smallest radius,
+# 0.85 m, 0.80 m still spans the sheet (0.59 m from the axis to its corners), and the bowl's
+# height at the area's corners changes by 15-18 mm (5-6 mm at 1.3 m): within the pen's 50 mm
+# lift and dz's own bound, so the text still lies on the sphere and within reach.
+_RADIUS_CHANGE_RANGE = (0.05, "m")
 
 
-def _checked_settings(settings):
-  """The settings in the task's terms, each checked; a ValueError for anything wrong."""
+def _checked_settings(settings, surface):
+  """The settings in the task's terms, each checked (for `surface`); a ValueError if wrong."""
   unknown = sorted(set(settings) - set(_SETTINGS) - set(options.TIMING_PARAMS))
   if unknown:
     raise ValueError(f"unknown task_kwargs {unknown}; the tasks take {sorted(_SETTINGS)}, "
@@ -147,7 +154,7 @@ def _checked_settings(settings):
   if "wrap" in settings:
     checked["wrap"] = options.flag("wrap", settings["wrap"])
   if settings.get("surface_offset") is not None:
-    checked["surface_offset"] = _surface_offset(settings["surface_offset"])
+    checked["surface_offset"] = _surface_offset(settings["surface_offset"], surface)
   if "surface_jitter" in settings:
     checked["surface_jitter"] = options.flag("surface_jitter", settings["surface_jitter"])
   if checked.get("surface_offset") and checked.get("surface_jitter"):
@@ -169,21 +176,33 @@ def _checked_settings(settings):
   return checked
 
 
-def _surface_offset(value):
-  """`surface_offset` as an `offset.SurfaceOffset`, each component checked."""
-  names = ("dx", "dy", "dz", "yaw")
-  if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 4:
-    raise ValueError(f"surface_offset takes 4 numbers (dx, dy, dz, yaw) in m, m, m, rad, "
+def _surface_offset(value, surface):
+  """`surface_offset` as an `offset.SurfaceOffset`, each component checked.
+
+  Args:
+    value: (dx, dy, dz, yaw) in m, m, m, rad, or on a sphere
+      (dx, dy, dz, yaw, dr) with dr the radius change, m.
+    surface: the task's planned `Surface`: only a sphere takes dr.
+  """
+  names = ("dx", "dy", "dz", "yaw", "dr")
+  if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) not in (4, 5):
+    raise ValueError(f"surface_offset takes 4 numbers (dx, dy, dz, yaw) in m, m, m, rad, or on "
+                     f"the sphere tasks 5 (dx, dy, dz, yaw, dr), dr the radius change in m, "
                      f"got {value!r}")
+  if len(value) == 5 and isinstance(surface, surfaces.Plane):
+    raise ValueError(f"surface_offset's 5th number, dr, changes a sphere's radius and a plane "
+                     f"has none: the plane tasks take 4 numbers (dx, dy, dz, yaw) in m, m, m, "
+                     f"rad, got {value!r}")
   return offset_lib.SurfaceOffset(*(
       options.real(f"surface_offset's {name}", v, -bound, bound, unit=unit)
-      for name, v, (bound, unit) in zip(names, value, _OFFSET_RANGE)))
+      for name, v, (bound, unit) in zip(names, value, (*_OFFSET_RANGE, _RADIUS_CHANGE_RANGE))))
 
 
 def _build(text, surface, random, time_limit, environment_kwargs, settings):
   random = options.seed(random)
   environment_kwargs = _checked_environment_kwargs(environment_kwargs)
-  task = writing.WritingTask(options.string("text", text), surface, **_checked_settings(settings))
+  task = writing.WritingTask(options.string("text", text), surface,
+                             **_checked_settings(settings, surface))
   return _environment(task, random, time_limit, environment_kwargs)
 
 

@@ -23,6 +23,10 @@ class Plane:
     xy = np.atleast_2d(np.asarray(xy, dtype=float))
     return np.column_stack([xy, np.full(len(xy), self.height_m)])
 
+  def project_point(self, x_m, y_m):
+    """(3,) the point of the plane under one layout point: `project` for the per-step case."""
+    return np.array((x_m, y_m, self.height_m))
+
   def normal(self, points):
     """(N, 3) unit normals at the points, pointing to the pen's side."""
     return np.tile([0.0, 0.0, 1.0], (len(np.atleast_2d(points)), 1))
@@ -85,6 +89,19 @@ class Sphere:
                        f"cannot be projected on a sphere of radius {self.radius_m} m")
     z = c[2] + self._side * np.sqrt(self.radius_m**2 - r_squared)
     return np.column_stack([xy, z])
+
+  def project_point(self, x_m, y_m):
+    """(3,) the point of the sphere under one layout point: `project` for the per-step case.
+
+    Raises:
+      ValueError: if the point lies farther than the radius from the axis.
+    """
+    cx, cy, cz = self.centre
+    r_squared = (x_m - cx)**2 + (y_m - cy)**2
+    if r_squared > self.radius_m**2:
+      raise ValueError(f"a point {math.sqrt(r_squared):.3f} m from the sphere's axis cannot be "
+                       f"projected on a sphere of radius {self.radius_m} m")
+    return np.array((x_m, y_m, cz + self._side * math.sqrt(self.radius_m**2 - r_squared)))
 
   def normal(self, points):
     """(N, 3) unit normals at the points, pointing to the pen's side."""

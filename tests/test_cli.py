@@ -162,3 +162,10 @@ def test_the_page_shows_the_run_and_links_only_files_that_are_there(tmp_path):
 def test_a_bad_video_size_is_a_message(tmp_path, capsys):
   assert cli.main(["run", "plane_text", "--video-size", "big", "--out", str(tmp_path)]) == 2
   assert "--video-size" in capsys.readouterr().err and not list(tmp_path.iterdir())
+
+
+def test_a_radius_change_on_a_plane_is_a_message(tmp_path, capsys):
+  args = ["run", "plane_text", "--surface-offset", "0,0,0,0,0.01", "--out", str(tmp_path)]
+  assert cli.main(args) == 2
+  err = capsys.readouterr().err
+  assert "5th number, dr" in err and "4 numbers" in err and not list(tmp_path.iterdir())

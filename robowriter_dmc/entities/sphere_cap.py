@@ -5,7 +5,10 @@ cap over the writing area, a shell `thickness_m` thick on the far side of the
 written face.
 """
 
+import math
+
 from dm_control import mjcf
+import mujoco
 import numpy as np
 
 from robowriter_dmc import assets
@@ -54,19 +57,66 @@ class SphereCap(surface_prop.SurfaceProp):
   figures). What the nib touches instead is a small box kept tangent to the
   sphere under it (`follow`), moved each step as a mocap body: the sphere's
   exact height and normal where the nib is, and one smooth contact.
+
+  The mesh is built for the nominal sphere; `place` moves it rigidly, and
+  with a radius change rewrites its vertices for the re-curved sphere.
   """
 
   def _build(self, surface, bounds, thickness_m=0.004, contact=False, name="sphere_cap"):
     self._mjcf_root = mjcf.from_path(assets.xml_path("sphere_cap.xml"))
     self._mjcf_root.model = name
     self._material_bounds, self._thickness_m = tuple(bounds), thickness_m
+    self._surface = surface
     vertices, faces = cap_mesh(surface, bounds, thickness_m)
-    mesh = self._mjcf_root.asset.add("mesh", name="cap", vertex=vertices.ravel(),
-                                     face=faces.ravel())
+    self._nominal_vertices = vertices
+    self._mesh = self._mjcf_root.asset.add("mesh", name="cap", vertex=vertices.ravel(),
+                                           face=faces.ravel())
     self._body = self._mjcf_root.find("body", "sphere_cap")
-    self._body.add(
-        "geom", name="cap", type="mesh", mesh=mesh, material="surface")
+    self._geom = self._body.add(
+        "geom", name="cap", type="mesh", mesh=self._mesh, material="surface")
     self._contact, self._patch_body = contact, None
+    self._patch_physics = self._patch_data = self._patch_mocap = None
+
+  def place(self, physics, offset, pivot_xy):
+    """Moves the cap by `offset` (an `offset.SurfaceOffset`), re-curving its mesh for `dr_m`.
+
+    A radius change about the point under the pivot moves the rest of the
+    cap by the difference of the sags r^2 / 2R: 2.1-2.2 mm at the writing
+    area's corners (0.56 m from the axis) for |dr| = 20 mm at R = 1.3 m,
+    6-7 mm at R = 0.85 m, where a picture shows 0.9 mm a pixel. So the
+    vertices are rewritten in the compiled model (`mesh_vert`, and the GL
+    copy if the physics renders already). The normals are kept: they turn
+    by under 1 degree for the jitter's 20 mm (2.5 degrees at most, 50 mm on
+    the smallest sphere), which no shading shows. The mesh is only seen:
+    the nib touches the patch, which follows the moved sphere itself.
+    """
+    super().place(physics, offset, pivot_xy)
+    if offset.dr_m:
+      top = offset.recurved(self._surface, pivot_xy)
+      vertices = cap_mesh(top, self._material_bounds, self._thickness_m)[0]
+    else:  # a physics may still hold an earlier episode's re-curved cap
+      vertices = self._nominal_vertices
+    self._write_vertices(physics, vertices)
+
+  def _write_vertices(self, physics, vertices):
+    """Writes (V, 3) cap vertices, in the body's frame, over the compiled mesh's."""
+    mesh, geom = physics.bind(self._mesh), physics.bind(self._geom)
+    # MuJoCo keeps a mesh's vertices about its centroid, on its principal axes; the geom's
+    # pose in the body is that frame.
+    rotation = np.empty(9)
+    mujoco.mju_quat2Mat(rotation, geom.quat)
+    in_mesh = (vertices - geom.pos) @ rotation.reshape(3, 3)
+    start, count = int(mesh.vertadr), int(mesh.vertnum)
+    stored = physics.model.mesh_vert[start:start + count]
+    if np.allclose(stored, in_mesh, rtol=0.0, atol=1e-6):  # as it is (float32 holds 0.03 um)
+      return
+    stored[:] = in_mesh
+    # Not `physics.contexts`: that would make a GL context for a physics that never renders.
+    contexts = physics._contexts  # pylint: disable=protected-access
+    if contexts:
+      with contexts.gl.make_current() as ctx:
+        ctx.call(mujoco.mjr_uploadMesh, physics.model.ptr, contexts.mujoco.ptr,
+                 int(mesh.element_id))
 
   def attach_to(self, arena):
     """Attaches the cap to `arena`, and with `contact` its patch straight under the world.
@@ -91,18 +141,22 @@ class SphereCap(surface_prop.SurfaceProp):
     """
     if self._patch_body is None:
       return
-    bound = physics.bind(self._patch_body)
-    distance = float(surface.signed_distance(np.asarray(point)))
+    if self._patch_physics is not physics:  # it runs every step: bind once
+      self._patch_physics = physics
+      self._patch_data = physics.data.ptr
+      self._patch_mocap = int(physics.bind(self._patch_body).mocapid)
+    data, mocap = self._patch_data, self._patch_mocap
+    distance = surface.signed_distance(point)
     if not on_cap or not -_PATCH_HALF_M < distance < _PATCH_HALF_M:
-      bound.mocap_pos = _PARKED
+      data.mocap_pos[mocap] = _PARKED
       return
-    top = surface.project(np.asarray(point[:2])[None])[0]
-    bound.mocap_pos = top
-    bound.mocap_quat = _quat_from_z(surface.normal(top)[0])
+    top = surface.project_point(float(point[0]), float(point[1]))
+    data.mocap_pos[mocap] = top
+    data.mocap_quat[mocap] = _quat_from_z(*surface.normal_at(top).tolist())
 
 
-def _quat_from_z(z):
-  """(w, x, y, z) of the shortest rotation taking +z to the unit vector `z`."""
-  w = 1.0 + z[2]
-  quat = np.array([w, -z[1], z[0], 0.0])
-  return quat / np.linalg.norm(quat)
+def _quat_from_z(x, y, z):
+  """(w, x, y, z) of the shortest rotation taking +z to the unit vector (x, y, z)."""
+  w = 1.0 + z
+  norm = math.sqrt(w * w + x * x + y * y)
+  return (w / norm, -y / norm, x / norm, 0.0)

@@ -25,7 +25,11 @@ class SurfaceProp(composer.Entity):
     return self._body
 
   def place(self, physics, offset, pivot_xy):
-    """Moves the surface by `offset` (an `offset.SurfaceOffset`) from where it was built."""
+    """Moves the surface by `offset` (an `offset.SurfaceOffset`) from where it was built.
+
+    The body moves rigidly: the yaw about `pivot_xy` ((x, y), m), then the
+    shift. The sphere's radius change re-curves its mesh (`SphereCap.place`).
+    """
     built_at = np.zeros(3) if self._body.pos is None else np.asarray(self._body.pos, float)
     bound = physics.bind(self._body)
     bound.pos, bound.quat = offset.apply(built_at, pivot_xy), offset.quat

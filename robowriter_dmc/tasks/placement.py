@@ -28,6 +28,7 @@ class SurfacePlacement:
     self._pivot = pivot_xy
     self.sheet_bounds = sheet_bounds
     self._fixed = offset or offset_lib.SurfaceOffset()
+    self._fixed.moved(surface, pivot_xy)  # a radius change on a plane: refused now, not at reset
     self.jitter_bounds = None
     if jitter:
       self.jitter_bounds = (offset_lib.PLANE_JITTER if isinstance(surface, surfaces.Plane)
@@ -47,8 +48,14 @@ class SurfacePlacement:
     return self.offset.undo(points, self._pivot)
 
   def carried(self, points):
-    """Planned points carried with the surface: where they lie on it now."""
-    return self.offset.apply(points, self._pivot)
+    """Planned points carried with the surface: where they lie on it now.
+
+    With a radius change the rigid motion is not enough (the re-curved sphere
+    is up to 2 mm off it at the writing area's corners, for the 0.5 mm of the
+    report's coverage): each point also keeps its height above the surface
+    (`offset.SurfaceOffset.carry`).
+    """
+    return self.offset.carry(points, self._planned, self._pivot)
 
   def on_sheet(self, tip):
     """Whether a (3,) tip is over the material, which takes ink."""

@@ -81,10 +81,12 @@ class WritingTask(composer.Task):
       "external": the action is the six joint velocities (rad/s, within
       +-pi) and the observations say where the pen should be.
     surface_offset: an `offset.SurfaceOffset`: the sheet or sphere lies moved
-      from where the plan assumes (None: where it is planned).
+      from where the plan assumes (None: where it is planned); its radius
+      change `dr_m` on a sphere only.
     surface_jitter: draw a new offset each episode from the task's random
       state, within `offset.PLANE_JITTER` or `offset.SPHERE_JITTER`; the
-      observation `surface_offset` then gives it.
+      observation `surface_offset`, (5,) (dx, dy, dz, yaw, dr) in m, m, m,
+      rad, m, then gives it.
     contact: the pen's nib is sprung and touches the surface for real; a
       force controller holds `pen_force_n` while writing, and ink comes
       from the contact (`tools.SprungNib`). The observation `pen_force`

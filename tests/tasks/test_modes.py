@@ -2,9 +2,9 @@
 
 Brush and contact keep every requirement (start and end pose, the area, the
 lift on travel, the plane_name time, joint speed, tracking) and, with
-contact, the force. With the surface jittered, force feedback finds its
-height on both surfaces; on the plane the camera finds the sheet too, and
-everything holds again.
+contact, the force. With the surface jittered (the sphere's radius too),
+force feedback finds its height on both surfaces; on the plane the camera
+finds the sheet too, and everything holds again.
 """
 
 import functools
@@ -59,6 +59,8 @@ def test_a_jittered_surface_is_found_and_written_on(task_name):
   failed = [result[name] for name in always if not result[name].passed]
   assert not failed, failed
   assert env.task.surface_offset.dz_m != 0.0
+  # The sphere's radius is drawn too (a plane's never): force feedback finds it re-curved.
+  assert (env.task.surface_offset.dr_m != 0.0) == task_name.startswith("sphere")
   figures = report.evaluate(env.task)
   if task_name.startswith("plane"):
     assert figures["ink_coverage"] >= 0.98 and figures["ink_on_sheet_error_max_mm"] <= 2.0
