@@ -12,9 +12,10 @@ that learns where the surface really is,
 an admittance of damping b (F measured): pressed too hard, the holder backs
 off at up to F*/b; with no contact while the plan writes, it seeks the
 surface faster, at v_seek (a guarded move; after 10 ms free, so a bounce
-does not count), and the admittance takes over at the touch. e is kept between strokes (the
-surface's error stays), and held while the pen is up and free. Derivation
-and figures: docs/contact.md.
+does not count), on through the touch until F reaches 0.8 F*, and the
+admittance takes over. e is kept between strokes (the surface's error
+stays), and held while the pen is up and free. Derivation and figures:
+docs/contact.md.
 """
 
 import dataclasses
@@ -25,6 +26,11 @@ _DAMPING_NSPM = 10.0
 # been free this many steps while writing (a step's bounce is not a missing surface).
 _SEEK_MPS = 0.25
 _SEEK_AFTER_STEPS = 5
+# A seek presses on through the touch until the spring holds this share of
+# the setpoint: from a bare touch the admittance alone takes b/k = 50 ms per e-fold.
+_SEEK_UNTIL = 0.8
+# Where a seek is: none, the surface not found yet, found and pressing on.
+_NOT_SEEKING, _SEEKING, _PRESSING_ON = "not seeking", "seeking", "pressing on"
 # Ink and the admittance count contact from this force on.
 TOUCH_FORCE_N = 0.05
 
@@ -51,27 +57,45 @@ class NormalForceController:
 
   def __post_init__(self):
     self._free_steps = 0
+    self._seek = _NOT_SEEKING
 
   def reset(self):
     self.correction_m = 0.0
-    self._free_steps = 0
+    self.__post_init__()
 
-  def depth(self, force_n, pen_down):
+  def depth(self, force_n, pen_down, spring_n=None):
     """The depth to press the holder past the planned surface point now, m.
 
     Args:
       force_n: the contact's normal force on the nib, N.
       pen_down: whether the plan is writing.
+      spring_n: the nib spring's force now (k times its travel), N: a seek
+        presses on until it holds `_SEEK_UNTIL` of the setpoint (the
+        contact's force spikes at a landing; the spring's does not). None:
+        a seek ends at the touch.
     """
     rate = 0.0
     touching = force_n > TOUCH_FORCE_N
     self._free_steps = 0 if touching else self._free_steps + 1
-    if touching or (pen_down and self._free_steps <= _SEEK_AFTER_STEPS):
+    if not pen_down:
+      self._seek = _NOT_SEEKING
+    elif self._free_steps > _SEEK_AFTER_STEPS:
+      self._seek = _SEEKING
+    elif touching and self._seek == _SEEKING:
+      self._seek = _PRESSING_ON  # found: the spring's share is still to press
+    if self._seek == _PRESSING_ON and (spring_n is None or
+                                       spring_n >= _SEEK_UNTIL * self.setpoint_n):
+      self._seek = _NOT_SEEKING
+    if self._seek == _SEEKING:
+      rate = self.seek_mps  # the surface is farther than planned
+    elif self._seek == _PRESSING_ON:
+      # Slowing over the second half, to a fifth: stopped at once, the nib bounced off.
+      remaining = 1.0 - spring_n / (_SEEK_UNTIL * self.setpoint_n)
+      rate = self.seek_mps * min(1.0, max(2.0 * remaining, 0.2))
+    elif touching or (pen_down and self._free_steps <= _SEEK_AFTER_STEPS):
       # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
       error = min(max(self.setpoint_n - force_n, -self.setpoint_n), self.setpoint_n)
       rate = error / self.damping_nspm
-    elif pen_down:  # no contact for a while: the surface is farther than planned
-      rate = self.seek_mps
     if rate:
       bound = self.max_correction_m  # plain floats: this runs every step
       self.correction_m = min(max(self.correction_m + rate * self.step_s, -bound), bound)

@@ -133,7 +133,7 @@ class SprungNib(Ballpoint):
   def reset(self, surface):
     self._surface = surface
     self._force.reset()
-    self.force_n = 0.0
+    self.force_n = self._travel_m = 0.0
     self._was_down = False
     self._released_s = None  # time since the stroke ended, while letting go
 
@@ -146,7 +146,8 @@ class SprungNib(Ballpoint):
     del time_s
     if sample.tip_pos is None:
       return sample
-    depth = self._force.depth(self.force_n, sample.pen_down)
+    depth = self._force.depth(self.force_n, sample.pen_down,
+                              spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m)
     correction = self._force.correction_m  # where the surface is; the rest is the spring's
     height = float(self._surface.signed_distance(sample.tip_pos))
     near = min(1.0, max(0.0, 1.0 - height / _FADE_M))
@@ -181,6 +182,6 @@ class SprungNib(Ballpoint):
         mujoco.mj_contactForce(self._model, data, i, self._wrench)
         total += self._wrench[0]
     self.force_n = total
-    press = float(data.qpos[self._nib_qpos])
+    press = self._travel_m = float(data.qpos[self._nib_qpos])
     width = ink_lib.PEN_LINE_WIDTH_M if total > force_lib.TOUCH_FORCE_N else 0.0
     return width, press, total

@@ -64,3 +64,40 @@ def test_the_correction_stays_bounded(forces, pen_down):
     depth = controller.depth(value, pen_down)
     assert abs(controller.correction_m) <= 0.01
     assert depth == pytest.approx(1.0 / 200.0 + controller.correction_m)
+
+
+def _press_on_a_surface_lower_than_planned(surface_m, press_on, steps=200):
+  """A quasi-static holder on a spring nib over a surface `surface_m` past the planned one.
+
+  Returns the force (N) at each step, from the first stroke's start.
+  """
+  controller, forces, force_n = _controller(), [], 0.0
+  for _ in range(steps):
+    depth = controller.depth(force_n, pen_down=True, spring_n=force_n if press_on else None)
+    force_n = 200.0 * max(0.0, depth - surface_m)
+    forces.append(force_n)
+  return forces
+
+
+@pytest.mark.parametrize("surface_m", [0.006, 0.01, 0.014])
+def test_a_seek_presses_on_through_the_touch_to_the_band(surface_m):
+  forces = _press_on_a_surface_lower_than_planned(surface_m, press_on=True)
+  touch = next(i for i, f in enumerate(forces) if f > force.TOUCH_FORCE_N)
+  in_band = next(i for i, f in enumerate(forces) if f >= 0.7)
+  alone = _press_on_a_surface_lower_than_planned(surface_m, press_on=False)
+  in_band_alone = next(i for i, f in enumerate(alone) if f >= 0.7)
+  assert in_band - touch <= 10  # within 20 ms of the touch ...
+  assert in_band_alone - touch >= 2 * (in_band - touch)  # ... the admittance alone takes twice that
+  assert max(forces) <= 1.3
+  assert forces[-1] == pytest.approx(1.0, abs=0.01)  # then the admittance holds the setpoint
+
+
+def test_once_pressed_on_it_does_not_seek_again_while_touching():
+  controller = _controller()
+  for _ in range(10):  # free: seeking
+    controller.depth(0.0, pen_down=True, spring_n=0.0)
+  controller.depth(0.9, pen_down=True, spring_n=0.9)  # touched, the spring past 0.8 of 1 N
+  for _ in range(20):  # pressed too hard: the admittance backs off, and keeps backing off
+    before = controller.correction_m
+    controller.depth(1.5, pen_down=True, spring_n=0.5)
+    assert controller.correction_m < before

@@ -68,6 +68,8 @@ def test_force_feedback_finds_a_sheet_that_is_higher_or_lower(dz_m):
   assert figures["ink_coverage"] >= 0.98, figures
   assert env.task.fault is None
   assert abs(np.median(_writing_force(env)) - 1.0) < 0.1
+  # Found (10 mm low: the first stroke seeks and presses on), the force stays in its band.
+  assert 0.7 <= figures["steady_pen_force_min_n"] <= figures["steady_pen_force_max_n"] <= 1.3
 
 
 def test_the_observation_is_the_simulated_force():
