@@ -7,10 +7,12 @@ def builtin(env):
   """The package's own controller, as a policy for `controller="external"`.
 
   It is the controller that moves the arm in the built-in mode: each step it
-  reads the arm's state from the physics, samples the plan now and returns
-  the joint velocities the built-in mode would feed the servos (see
-  `tasks.controller.BuiltinController`). So the external mode driven by it
-  writes what the built-in mode writes.
+  reads the arm's state from the physics, takes the plan's target now as the
+  writing tool has it followed (`task.tool_sample`: the brush pressed, the
+  sprung nib's force held) and returns the joint velocities the built-in
+  mode would feed the servos (see `tasks.controller.BuiltinController`). So
+  the external mode driven by it writes what the built-in mode writes, with
+  every pen.
 
   Args:
     env: an environment from `robowriter_dmc.load(..., task_kwargs={"controller": "external"})`.
@@ -27,5 +29,5 @@ def builtin(env):
     del timestep  # the arm's state is read from the physics, whole
     task, physics = env.task, env.physics
     return task.builtin_controller.joint_velocity(physics.model.ptr, physics.data.ptr,
-                                                  task.plan_sample)
+                                                  task.tool_sample)
   return policy

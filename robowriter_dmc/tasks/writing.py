@@ -212,6 +212,7 @@ class WritingTask(composer.Task):
     self._done = False
     self._fault = None
     self._update_target(0.0)
+    self._tool_sample = self._tool.command(self._sample, 0.0)
 
   def before_step(self, physics, action, random_state):
     action = actions.checked(action, self._action_spec)
@@ -220,8 +221,7 @@ class WritingTask(composer.Task):
     if self._external:
       ctrl = controller_lib.servo_targets(q, action, self._step_and_lead_s)
     else:
-      sample = self._tool.command(self._sample, data.time)
-      joint_vel = self._controller.joint_velocity(self._model, data, sample)
+      joint_vel = self._controller.joint_velocity(self._model, data, self._tool_sample)
       ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s) + action
     data.ctrl[self._actuator_ids] = ctrl
     if self._contact:  # what the nib touches, under it
@@ -251,6 +251,7 @@ class WritingTask(composer.Task):
     if fault is not None:
       self._fault, self._done = fault, True
       return
+    self._tool_sample = self._tool.command(self._sample, data.time)  # from this step's touch
     self._done = (data.time >= self._plan.duration_s and
                   np.abs(q - ur5e.START_POSE).max() < _AT_REST_RAD and
                   np.abs(qd).max() < _AT_REST_RADPS)
@@ -294,6 +295,17 @@ class WritingTask(composer.Task):
   def plan_sample(self):
     """The plan's `PlanSample` now (at the physics' time)."""
     return self._sample
+
+  @property
+  def tool_sample(self):
+    """The `PlanSample` now as the writing tool has the controller follow it.
+
+    The kinematic pen's is `plan_sample`; the brush's is pressed its planned
+    depth into the surface, the sprung nib's by the depth its force
+    controller asks for (in either controller mode: the external mode's
+    `policies.builtin` follows it too).
+    """
+    return self._tool_sample
 
   @property
   def kinematics(self):

@@ -14,9 +14,10 @@ _JOINTS = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wris
 
 
 @functools.lru_cache(maxsize=None)
-def _written(task_name, controller, policy_name=None):
+def _written(task_name, controller, policy_name=None, pen_kwargs=()):
   """One episode of "Hi": the built-in mode, or the external mode under a named policy."""
-  env = robowriter_dmc.load(task_name, task_kwargs={"text": "Hi", "controller": controller})
+  env = robowriter_dmc.load(task_name, task_kwargs={"text": "Hi", "controller": controller,
+                                                    **dict(pen_kwargs)})
   policy = getattr(policies, policy_name)(env) if policy_name else None
   run = runner.run_episode(env, policy)
   return env, run, report.evaluate(env.task, wall_time_s=run.wall_s)
@@ -45,6 +46,16 @@ def test_the_builtin_policy_writes_what_the_builtin_mode_writes(task_name):
   # The same numbers reach the servos, so the same trajectory, bit for bit.
   np.testing.assert_array_equal(external_env.task.tip_record()["tip"],
                                 builtin_env.task.tip_record()["tip"])
+
+
+@pytest.mark.parametrize("pen_kwargs", [(("pen", "brush"),), (("contact", True),)])
+def test_the_builtin_policy_presses_the_brush_and_holds_the_force_too(pen_kwargs):
+  builtin_task = _written("plane_text", "builtin", None, pen_kwargs)[0].task
+  external_task = _written("plane_text", "external", "builtin", pen_kwargs)[0].task
+  ours, theirs = external_task.tip_record(), builtin_task.tip_record()
+  assert ours["ink_width"].max() > 0
+  for field in ("tip", "ink_width", "press", "pen_force"):
+    np.testing.assert_array_equal(ours[field], theirs[field], err_msg=field)
 
 
 def test_the_jacobian_transpose_baseline_writes_but_worse():
