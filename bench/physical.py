@@ -44,6 +44,7 @@ _CASES = (
     ("sphere_name", {}),
     ("sphere_name", {"pen": "brush"}),
     ("sphere_name", {"contact": True}),
+    ("sphere_name", {"contact": True, "surface_offset": (0.0, 0.0, -0.01, 0.0, 0.02)}),
     ("sphere_name", {"contact": True, "surface_offset": (0.02, 0.02, -0.01, 0.0)}),
     ("sphere_name", {"contact": True, "convex": True}),
 )
