@@ -12,7 +12,8 @@ that learns where the surface really is,
 an admittance of damping b (F measured): pressed too hard, the holder backs
 off at up to F*/b; with no contact while the plan writes, it seeks the
 surface faster, at v_seek (a guarded move; after 10 ms free, so a bounce
-does not count), on through the touch until F reaches 0.8 F*, and the
+does not count), on through the touch until the nib's spring holds 0.8 F*
+(its force, not the contact's, which spikes at a landing), and the
 admittance takes over. e is kept between strokes (the surface's error
 stays), and held while the pen is up and free. Derivation and figures:
 docs/contact.md.
@@ -70,9 +71,8 @@ class NormalForceController:
       force_n: the contact's normal force on the nib, N.
       pen_down: whether the plan is writing.
       spring_n: the nib spring's force now (k times its travel), N: a seek
-        presses on until it holds `_SEEK_UNTIL` of the setpoint (the
-        contact's force spikes at a landing; the spring's does not). None:
-        a seek ends at the touch.
+        presses on until it holds 0.8 of the setpoint. None: a seek ends at
+        the touch.
     """
     rate = 0.0
     touching = force_n > TOUCH_FORCE_N
