@@ -90,15 +90,16 @@ class DifferentialIK:
       turn = (k * (ay * bz - az * by), k * (az * bx - ax * bz), k * (ax * by - ay * bx))
       (n0, n1, n2), (m0, m1, m2) = normal.tolist()
       error += [n0 * turn[0] + n1 * turn[1] + n2 * turn[2], m0 * turn[0] + m1 * turn[1] + m2 * turn[2]]
-      jacobian = np.concatenate((jac_pos, normal @ jac_rot))
+      jacobian = np.concatenate((jac_pos, normal.dot(jac_rot)))
     # Both inverses from J J^T: the damped one for the task, and one with a
     # vanishing damping for the exact null-space projector I - J+ J.
-    gram = jacobian @ jacobian.T
+    # (`dot` rather than `@`: for these small arrays numpy's call costs more than the sums.)
+    gram = jacobian.dot(jacobian.T)
     rows = len(gram)
     posture = self.posture_gain_per_s * (self.rest_pose - q)
     task = _spd_solve(gram + self._damped_identity[rows], error)
-    null = _spd_solve(gram + self._vanishing_identity[rows], jacobian @ posture)
-    return jacobian.T @ (task - null) + posture
+    null = _spd_solve(gram + self._vanishing_identity[rows], jacobian.dot(posture))
+    return (task - null).dot(jacobian) + posture  # J^T (task - null), as a row
 
 
 def _spd_solve(matrix, rhs):

@@ -121,5 +121,5 @@ class Sphere:
     if points.ndim == 1:  # the per-step case: plain floats are faster
       (x, y, z), (cx, cy, cz) = points.tolist(), self.centre
       return self._side * (math.sqrt((x - cx)**2 + (y - cy)**2 + (z - cz)**2) - self.radius_m)
-    distance = np.linalg.norm(points - np.asarray(self.centre, dtype=float), axis=1)
+    distance = np.sqrt(np.square(points - np.asarray(self.centre, dtype=float)).sum(axis=1))
     return self._side * (distance - self.radius_m)

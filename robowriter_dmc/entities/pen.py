@@ -21,6 +21,9 @@ _NIB_ARMATURE_KG = 0.01
 _NIB_MASS_KG = 0.002
 # Contact bits: the nib collides with the surface's material, and nothing else does.
 NIB_CONTYPE = 2
+# How far past the ball its touch sensor's zone reaches, m: a contact's point
+# lies inside the ball, at half the penetration (under a millimetre).
+_TOUCH_ZONE_MARGIN_M = 0.002
 # A ballpoint's ball rolls: the contact is frictionless (condim 1). With the
 # paper's friction (0.2 and more) the soft tangential constraint sets up a
 # stick-slip chatter at about 40 Hz that lifts the nib off a quarter of the time.
@@ -44,7 +47,7 @@ class Pen(composer.Entity):
     self._mjcf_root.model = name
     self._tip = self._mjcf_root.find("site", "tip")
     self._nib_tip = self._tip
-    self._nib_joint = None
+    self._nib_joint = self._nib_force = None
     self._nib = self._mjcf_root.find("geom", "nib")
     if sprung:
       self._build_sprung_nib()
@@ -74,6 +77,12 @@ class Pen(composer.Entity):
                              condim=CONTACT_CONDIM, group=3)
     self._nib_tip = nib_body.add("site", name="nib_tip", pos=self._tip.pos, size=(0.002,),
                                  rgba=(1, 0, 0, 1), group=5)
+    # The force on the ball, as MuJoCo's touch sensor sums it over the contacts in this
+    # zone when it solves them (the contacts' own forces, read after a step, belong to
+    # the contacts found at its end, not yet solved).
+    zone = nib_body.add("site", name="nib_touch_zone", type="sphere", pos=fromto[3:],
+                        size=(size[0] + _TOUCH_ZONE_MARGIN_M,), rgba=(1, 0, 0, 0.3), group=5)
+    self._nib_force = self._mjcf_root.sensor.add("touch", name="nib_force", site=zone)
 
   @property
   def mjcf_model(self):
@@ -99,6 +108,11 @@ class Pen(composer.Entity):
   def nib_geom(self):
     """The geom that touches the surface: the nib's ball if sprung, else the (visual) nib."""
     return self._nib
+
+  @property
+  def nib_force_sensor(self):
+    """The touch sensor of the nib's ball (N, the normal force on it), or None if not sprung."""
+    return self._nib_force
 
   @property
   def nib_joint(self):

@@ -33,6 +33,8 @@ _SELF_TOLERANCE_M = 0.001
 _BASE_CLEARANCE_M = 0.25
 # Steps between the geometric checks (the tip's depth is checked every step).
 _CHECK_EVERY = 10
+# The bits of MuJoCo's int32 contact masks.
+_MASK_BITS = 31
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
                         mujoco.mjtWarning.mjWARN_BADQPOS)
 FAULT_KINDS = ("pen_through_surface", "arm_hit_surface", "self_collision", "physics_diverged")
@@ -86,22 +88,24 @@ class FaultWatch:
         model.geom_size[self._geom_ids, 1], 0.0)
     self._reach = model.geom_size[self._geom_ids, 0] + self._half_length  # centre to farthest point
     self._qpos_index = qpos_index
-    # A copy of the model in which only the arm's and pen's geoms collide.
+    # A copy of the model in which only the arm's and pen's geoms collide ...
     self._collision_model = model.__copy__()
-    self._collision_model.geom_contype[:] = 0
-    self._collision_model.geom_conaffinity[:] = 0
-    self._collision_model.geom_contype[self._geom_ids] = 1
-    self._collision_model.geom_conaffinity[self._geom_ids] = 1
-    # The broad phase filters bodies by these, which the compiler derived from the geoms'.
-    bodies = model.geom_bodyid[self._geom_ids]
-    self._collision_model.body_contype[:] = 0
-    self._collision_model.body_conaffinity[:] = 0
-    self._collision_model.body_contype[bodies] = 1
-    self._collision_model.body_conaffinity[bodies] = 1
     self._collision_data = mujoco.MjData(self._collision_model)
+    self._collide(np.ones(len(self._geom_ids), int), np.ones(len(self._geom_ids), int))
     self._touching_by_design = set()
     for pose in rest_poses:
       self._touching_by_design |= set(self._contacts(pose, tolerance_m=-np.inf))
+    # ... and, with a bit per geom, not the pairs that touch by design: then a
+    # check mostly finds no contact at all, at a quarter of the cost.
+    if len(self._geom_ids) <= _MASK_BITS:
+      index = {int(g): k for k, g in enumerate(self._geom_ids)}
+      bits = 1 << np.arange(len(self._geom_ids))
+      affinity = np.full(len(self._geom_ids), int(bits.sum()))
+      for pair in self._touching_by_design:
+        a, b = index[pair[0]], index[pair[1]]
+        affinity[a] &= ~bits[b]
+        affinity[b] &= ~bits[a]
+      self._collide(bits, affinity)
     self.reset()
 
   def move_surface(self, surface, to_material_frame=None):
@@ -171,6 +175,18 @@ class FaultWatch:
                  f"{self._names[worst % len(self._names)]} went {1e3 * depth[worst]:.1f} mm "
                  "into the surface")
 
+  def _collide(self, contype, conaffinity):
+    """Sets the collision copy's geom masks: the watched geoms' to these, the rest's to none."""
+    model = self._collision_model
+    model.geom_contype[:] = model.geom_conaffinity[:] = 0
+    model.geom_contype[self._geom_ids], model.geom_conaffinity[self._geom_ids] = contype, conaffinity
+    # The broad phase filters bodies by these, which the compiler derived from the geoms'.
+    model.body_contype[:] = model.body_conaffinity[:] = 0
+    for geom, kind, affinity in zip(self._geom_ids, contype, conaffinity):
+      body = model.geom_bodyid[geom]
+      model.body_contype[body] |= kind
+      model.body_conaffinity[body] |= affinity
+
   def _self_collision(self, data, time_s):
     hits = [pair for pair in self._contacts(data.qpos[self._qpos_index], _SELF_TOLERANCE_M)
             if pair not in self._touching_by_design]
@@ -185,6 +201,8 @@ class FaultWatch:
     data.qpos[self._qpos_index] = joint_pos
     mujoco.mj_kinematics(self._collision_model, data)
     mujoco.mj_collision(self._collision_model, data)
+    if not data.ncon:
+      return []
     contacts = data.contact
     overlapping = contacts.geom[contacts.dist < -tolerance_m]
     return [tuple(pair) for pair in np.sort(overlapping, axis=1).tolist()]

@@ -13,7 +13,6 @@ plans and inks as wide as the depth it reached; `SprungNib` touches the
 surface for real and holds the force (`force.NormalForceController`).
 """
 
-import mujoco
 import numpy as np
 
 from robowriter_dmc import plan as plan_lib
@@ -122,12 +121,11 @@ class SprungNib(Ballpoint):
     self._pen_axis = pen_axis
     self.setpoint_n = setpoint_n
     self._force = force_lib.NormalForceController(setpoint_n, pen_lib.NIB_STIFFNESS_NPM, step_s)
-    self._wrench = np.zeros(6)
     self.reset(surface)
 
   def bind(self, physics):
-    self._model, self._data = physics.model.ptr, physics.data.ptr
-    self._nib_geom = int(physics.bind(self._pen.nib_geom).element_id)
+    self._data = physics.data.ptr
+    self._force_adr = int(physics.bind(self._pen.nib_force_sensor).adr)
     self._nib_qpos = int(physics.bind(self._pen.nib_joint).qposadr)
 
   def reset(self, surface):
@@ -173,15 +171,14 @@ class SprungNib(Ballpoint):
                                tip_vel=sample.tip_vel)
 
   def touch(self, distance_m):
-    """Ink where the contact's normal force on the nib exceeds `force.TOUCH_FORCE_N`."""
+    """Ink where the normal force on the nib exceeds `force.TOUCH_FORCE_N`.
+
+    The force is the nib's touch sensor's: the contacts' forces as the step
+    just taken solved them.
+    """
     del distance_m
-    data, total = self._data, 0.0
-    for i in range(data.ncon):
-      geoms = data.contact.geom[i]
-      if geoms[0] == self._nib_geom or geoms[1] == self._nib_geom:
-        mujoco.mj_contactForce(self._model, data, i, self._wrench)
-        total += self._wrench[0]
-    self.force_n = total
+    data = self._data
+    total = self.force_n = float(data.sensordata[self._force_adr])
     press = self._travel_m = float(data.qpos[self._nib_qpos])
     width = ink_lib.PEN_LINE_WIDTH_M if total > force_lib.TOUCH_FORCE_N else 0.0
     return width, press, total

@@ -2,6 +2,7 @@
 
 import functools
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -81,6 +82,33 @@ def test_the_observation_is_the_simulated_force():
     seen.append(float(timestep.observation["pen_force"][0]))
   np.testing.assert_allclose(seen, env.task.tip_record()["pen_force"])
   assert max(seen) > 0.5
+
+
+def test_the_force_is_the_one_the_step_applied():
+  # The hooks driven as the runner drives them, with MuJoCo's step split in its two
+  # halves, to read the contacts' forces where they are solved: before the next
+  # contacts are found. Read after the step, they were the arena's leftovers at
+  # times (0.5 % of the steps: garbage at a touch, no force in mid-stroke).
+  env = robowriter_dmc.load("plane_text", task_kwargs=dict(text="Hi", contact=True))
+  env.reset()
+  task, physics = env.task, env.physics
+  model, data = physics.model.ptr, physics.data.ptr
+  nib = int(physics.bind(task.pen.nib_geom).element_id)
+  wrench, solved = np.zeros(6), []
+  while not task.should_terminate_episode(physics):
+    task.before_step(physics, np.zeros(6), None)
+    mujoco.mj_step2(model, data)
+    force_n = 0.0
+    for i, pair in enumerate(data.contact.geom.tolist()):
+      if nib in pair:
+        mujoco.mj_contactForce(model, data, i, wrench)
+        force_n += wrench[0]
+    solved.append(force_n)
+    mujoco.mj_step1(model, data)
+    task.after_step(physics, None)
+  recorded = task.tip_record()["pen_force"]
+  assert max(solved) > 0.5
+  np.testing.assert_allclose(recorded, solved, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("kwargs, message", [
