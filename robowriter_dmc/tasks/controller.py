@@ -49,7 +49,7 @@ class BuiltinController:
 
     Args:
       model, data: the `MjModel` and the `MjData` of the arm, kinematics current.
-      sample: the plan's `PlanSample` at `data.time`.
+      sample: the plan's `PlanSample` now (at the task's `plan_time_s`).
     """
     kin = self._kinematics
     q = data.qpos[kin.qpos_index]

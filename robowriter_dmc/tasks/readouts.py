@@ -23,8 +23,18 @@ class Readouts:
 
   @property
   def plan_sample(self):
-    """The plan's `PlanSample` now (at the physics' time)."""
+    """The plan's `PlanSample` now (at `plan_time_s`)."""
     return self._sample
+
+  @property
+  def plan_time_s(self):
+    """The plan's clock, s: the physics' time, less what strokes have waited for the nib.
+
+    With contact, a stroke starts once the nib touches (`tools.SprungNib.holds`):
+    over a surface lower than planned the clock waits at the end of the descent
+    while the nib seeks it. Otherwise the two clocks agree.
+    """
+    return self._plan_s
 
   @property
   def tool_sample(self):

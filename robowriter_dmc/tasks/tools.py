@@ -27,6 +27,9 @@ _FADE_M = 0.01
 # ... and the spring's share of it is let go over this time when a stroke
 # ends (a smoothstep), so the nib leaves the paper before the hop turns sideways, s.
 _RELEASE_S = 0.02
+# The longest a stroke waits for the nib to touch (a seek of the largest
+# correction, 15 mm at 0.25 m/s, takes 60 ms), s.
+_HOLD_MAX_S = 0.1
 
 
 class Ballpoint:
@@ -39,6 +42,11 @@ class Ballpoint:
 
   def reset(self, surface):
     """Forgets the last episode; `surface` is where this one's plan writes."""
+
+  def holds(self, sample, next_sample):
+    """Whether the plan's clock waits at `sample` instead of moving on to `next_sample`."""
+    del sample, next_sample
+    return False
 
   def command(self, sample, time_s):
     """The plan's `sample` at `time_s`, as the controller should follow it."""
@@ -134,17 +142,37 @@ class SprungNib(Ballpoint):
     self.force_n = self._travel_m = 0.0
     self._was_down = False
     self._released_s = None  # time since the stroke ended, while letting go
+    self._held_s = 0.0  # how long the plan's clock has waited for the nib to touch
 
   @property
   def correction_m(self):
     """How far past the planned surface the controller has found the real one, m."""
     return self._force.correction_m
 
+  def holds(self, sample, next_sample):
+    """A guarded approach: a stroke starts once the nib touches, not before.
+
+    The plan's clock waits at the end of the descent (the pen still up, over
+    the stroke's start) while the nib seeks a surface lower than planned: until
+    it touches, the seek reaches the largest correction it may learn (farther
+    down there is no surface to find), or `_HOLD_MAX_S` has passed. With the
+    surface where planned, or higher, the nib touches on the way down and the
+    clock never waits.
+    """
+    starting = next_sample.pen_down and not sample.pen_down and sample.tip_pos is not None
+    if (not starting or self.force_n > force_lib.TOUCH_FORCE_N or self._held_s >= _HOLD_MAX_S
+        or self._force.correction_m >= self._force.max_correction_m):
+      self._held_s = 0.0
+      return False
+    self._held_s += self._step_s
+    return True
+
   def command(self, sample, time_s):
     del time_s
     if sample.tip_pos is None:
       return sample
-    depth = self._force.depth(self.force_n, sample.pen_down,
+    # Held before a stroke, the force controller writes already: it seeks the surface.
+    depth = self._force.depth(self.force_n, sample.pen_down or self._held_s > 0.0,
                               spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m)
     correction = self._force.correction_m  # where the surface is; the rest is the spring's
     height = float(self._surface.signed_distance(sample.tip_pos))

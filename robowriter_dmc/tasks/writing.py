@@ -168,7 +168,7 @@ class WritingTask(readouts.Readouts, composer.Task):
       self._tool = tools.Ballpoint()
     self._bound_physics = None
     self._recorder = ink_lib.TipRecorder()
-    self._sample = None
+    self._sample, self._plan_s = None, 0.0
     self._target_pos, self._target_vel, self._target_axis = np.zeros(3), np.zeros(3), np.zeros(3)
     self._pen_down = False
     self._done = False
@@ -214,7 +214,8 @@ class WritingTask(readouts.Readouts, composer.Task):
     self._tool.reset(written_on)
     self._done = False
     self._fault = None
-    self._update_target(0.0)
+    self._plan_s = 0.0
+    self._set_target(*self._plan.locate(0.0))
     self._tool_sample = self._tool.command(self._sample, 0.0)
 
   def before_step(self, physics, action, random_state):
@@ -241,10 +242,10 @@ class WritingTask(readouts.Readouts, composer.Task):
       # MuJoCo has reset the state: there is nothing true left to record.
       self._fault, self._done = fault, True
       return
-    self._update_target(data.time)
+    ink_width, press, force = self._tool.touch(distance)
+    self._advance_plan()
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
-    ink_width, press, force = self._tool.touch(distance)
     if ink_width and not self._placement.on_sheet(tip):
       ink_width = 0.0
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
@@ -254,8 +255,8 @@ class WritingTask(readouts.Readouts, composer.Task):
     if fault is not None:
       self._fault, self._done = fault, True
       return
-    self._tool_sample = self._tool.command(self._sample, data.time)  # from this step's touch
-    self._done = (data.time >= self._plan.duration_s and
+    self._tool_sample = self._tool.command(self._sample, self._plan_s)  # from this step's touch
+    self._done = (self._plan_s >= self._plan.duration_s and
                   np.abs(q - ur5e.START_POSE).max() < _AT_REST_RAD and
                   np.abs(qd).max() < _AT_REST_RADPS)
 
@@ -333,10 +334,20 @@ class WritingTask(readouts.Readouts, composer.Task):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
     return episode.pen_axes(self._axis_mode, self._surface, target)
 
-  def _update_target(self, t):
-    """Samples the plan at t: the controller's input and the observed target."""
-    self._move_index, sample = self._plan.locate(t)
-    self._sample = sample
+  def _advance_plan(self):
+    """Moves the plan's clock on a control step, unless the writing tool holds it there.
+
+    (MuJoCo's clock makes the same sums: without a hold the two agree to the bit.)
+    """
+    plan_s = self._plan_s + CONTROL_TIMESTEP_S
+    move_index, sample = self._plan.locate(plan_s)
+    if not self._tool.holds(self._sample, sample):
+      self._plan_s = plan_s
+      self._set_target(move_index, sample)
+
+  def _set_target(self, move_index, sample):
+    """The plan's `sample` now: the controller's input and the observed target."""
+    self._move_index, self._sample = move_index, sample
     if sample.tip_pos is not None:
       self._target_pos, self._target_vel = sample.tip_pos, sample.tip_vel
       self._target_axis = self._pen_axis(sample.tip_pos)
@@ -356,7 +367,7 @@ class WritingTask(readouts.Readouts, composer.Task):
         pen_target_vel=lambda _: np.array(self._target_vel),
         pen_target_axis=lambda _: np.array(self._target_axis),
         pen_down=lambda _: np.array([float(self._pen_down)]),
-        progress=lambda _: np.array([min(1.0, self._data.time / self._plan.duration_s)]),
+        progress=lambda _: np.array([min(1.0, self._plan_s / self._plan.duration_s)]),
     )
     if isinstance(self._tool, tools.SprungNib):
       items["pen_force"] = lambda _: np.array([self._tool.force_n])

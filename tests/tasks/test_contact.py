@@ -71,6 +71,33 @@ def test_force_feedback_finds_a_sheet_that_is_higher_or_lower(dz_m):
   assert abs(np.median(_writing_force(env)) - 1.0) < 0.1
   # Found (10 mm low: the first stroke seeks and presses on), the force stays in its band.
   assert 0.7 <= figures["steady_pen_force_min_n"] <= figures["steady_pen_force_max_n"] <= 1.3
+  # The brief's requirements hold: the first stroke starts on the paper, not in the air.
+  failed = [c for c in checks.check_episode(env.task, "plane_text") if not c.passed]
+  assert not failed, failed
+
+
+@pytest.mark.parametrize("dz_m", [0.0, 0.01, -0.01])
+def test_a_stroke_starts_once_the_nib_touches(dz_m):
+  env = _finished("plane_text", None if dz_m == 0.0 else (0.0, 0.0, dz_m, 0.0))
+  waited_s = env.physics.time() - env.task.plan_time_s
+  if dz_m < 0:  # the clock waited at the first stroke's start while the nib sought the sheet
+    assert 0.01 < waited_s < 0.1
+  else:  # touched on the way down: the clock never waited
+    assert waited_s == 0.0
+  record = env.task.tip_record()
+  starts = np.flatnonzero(np.diff(record["pen_down"].astype(int)) == 1) + 1
+  assert len(starts) > 1
+  assert (record["pen_force"][starts] > force.TOUCH_FORCE_N).all()
+
+
+def test_a_sheet_out_of_the_seeks_reach_is_not_waited_for():
+  # 20 mm low, past the 15 mm the correction may learn: the first stroke waits
+  # while the seek goes on, and the others start on time, so the episode ends.
+  env = _finished("plane_text", (0.0, 0.0, -0.02, 0.0))
+  assert 0.0 < env.physics.time() - env.task.plan_time_s <= 0.1
+  result = {c.name: c.passed for c in checks.check_episode(env.task, "plane_text")}
+  assert result["finished"] and result["end_pose"]
+  assert not result["pen_force"]  # the report says what went wrong: it wrote with no force
 
 
 def test_the_observation_is_the_simulated_force():
