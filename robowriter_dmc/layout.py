@@ -150,7 +150,7 @@ def _words(chars):
 
 def _wrap(words, glyphs, space, width):
   """Greedy line breaking: as many words on each line as fit in `width` (cap heights)."""
-  lines, current, right = [], [], 0.0
+  lines, current, right, line_low = [], [], 0.0, 0.0
   for word in words:
     piece = _set(word, glyphs, space)
     advance = sum(glyphs[c].advance for c, _ in word)

@@ -1,4 +1,4 @@
-"""The ink in pictures and video frames: the trail's simplified lines and the renderer's reuse."""
+"""The ink in pictures and video frames: drawn where and as wide as the tip wrote, the renderer reused."""
 
 import numpy as np
 import pytest
@@ -6,135 +6,7 @@ import pytest
 from robowriter_dmc import render
 from robowriter_dmc import suite
 from robowriter_dmc import runner
-
-
-class _Record:
-  """Stands in for a task: `inked_since` over fixed arrays, revealed a few steps at a time."""
-
-  def __init__(self, tip, inked, width=None):
-    self.tip, self.inked, self.steps = np.asarray(tip, float), np.asarray(inked, bool), 0
-    self.width = np.where(self.inked, 5e-4, 0.0) if width is None else np.asarray(width, float)
-
-  def inked_since(self, step):
-    return self.tip[step:self.steps], self.inked[step:self.steps], self.width[step:self.steps]
-
-
-def _wobbly_strokes(rng, strokes=6, points=400):
-  """Tip samples of pen-down curves with pen-up gaps, and a 1e-5 m tremor."""
-  tip, inked = [], []
-  for number in range(strokes):
-    t = np.linspace(0, 1, points)[:, None]
-    curve = np.hstack([0.03 * t + 0.01 * number, 0.01 * np.sin(8 * t), 0 * t])
-    tip += [curve + rng.normal(0, 1e-5, curve.shape), np.tile(curve[-1] + [0, 0, 0.01], (20, 1))]
-    inked += [np.ones(points, bool), np.zeros(20, bool)]
-  return np.concatenate(tip), np.concatenate(inked)
-
-
-def _feed(trail, record, chunk):
-  for steps in range(chunk, len(record.tip) + chunk, chunk):
-    record.steps = min(steps, len(record.tip))
-    trail.update(record)
-
-
-def _point_to_lines(points, lines):
-  start, end = lines[:, 0], lines[:, 1]
-  along = end - start
-  fraction = np.clip(np.einsum("kd,nkd->nk", along, points[:, None] - start) /
-                     np.maximum(np.einsum("kd,kd->k", along, along), 1e-30), 0, 1)
-  nearest = start + fraction[..., None] * along
-  return np.linalg.norm(points[:, None] - nearest, axis=2).min(axis=1)
-
-
-def test_trail_lines_stay_within_the_tolerance_of_every_inked_sample():
-  tip, inked = _wobbly_strokes(np.random.default_rng(0))
-  trail = render.InkTrail(tolerance_m=1e-4)
-  _feed(trail, _Record(tip, inked), chunk=17)
-  lines = trail.segments()
-  assert _point_to_lines(tip[inked], lines).max() <= 1e-4 + 1e-12
-  assert len(lines) < inked.sum() / 10  # far fewer lines than samples
-  # Continuous within a stroke: each line starts where the one before ended, 6 strokes.
-  breaks = np.linalg.norm(lines[1:, 0] - lines[:-1, 1], axis=1) > 1e-12
-  assert breaks.sum() == 5
-
-
-def test_trail_grows_only_at_its_end_and_is_the_same_in_any_chunks():
-  tip, inked = _wobbly_strokes(np.random.default_rng(1), strokes=3)
-  trail, record = render.InkTrail(), _Record(tip, inked)
-  seen = np.zeros((0, 2, 3))
-  for steps in range(5, len(tip) + 5, 5):
-    record.steps = min(steps, len(tip))
-    trail.update(record)
-    np.testing.assert_array_equal(trail.committed[:len(seen)], seen)
-    seen = trail.committed.copy()
-  in_one_go = render.InkTrail()
-  _feed(in_one_go, _Record(tip, inked), chunk=len(tip))
-  np.testing.assert_array_equal(in_one_go.segments(), trail.segments())
-
-
-def _brush_widths(tip, inked, rng):
-  """Widths that swell and thin between 1 mm and 6 mm along each stroke, with a little noise, m."""
-  phase = np.cumsum(inked) / 150.0
-  width = 3.5e-3 + 2.5e-3 * np.sin(phase) + rng.normal(0, 2e-5, len(tip))
-  return np.where(inked, width, 0.0)
-
-
-def test_trail_lines_carry_the_ink_width_within_its_tolerance():
-  rng = np.random.default_rng(3)
-  tip, inked = _wobbly_strokes(rng)
-  width = _brush_widths(tip, inked, rng)
-  trail = render.InkTrail(tolerance_m=1e-4)
-  _feed(trail, _Record(tip, inked, width), chunk=17)
-  lines, widths = trail.segments(), trail.widths()
-  assert widths.shape == (len(lines),) and widths.min() < 1.5e-3 and widths.max() > 5.5e-3
-  assert _point_to_lines(tip[inked], lines).max() <= 1e-4 + 1e-12
-  # The vertices are samples: a line's samples run from its start's to its end's. Each is
-  # within 0.25 mm of the line's width interpolated, and its ends within 0.25 mm of each
-  # other: within 0.375 mm of the line's width, their mean.
-  assert trail.width_tolerance_m == pytest.approx(2.5e-4)
-  index = {point.tobytes(): k for k, point in enumerate(tip)}
-  for (start, end), line_width in zip(lines, widths):
-    covered = width[index[start.tobytes()]:index[end.tobytes()] + 1]
-    assert np.abs(covered - line_width).max() <= 3.75e-4 + 1e-12
-  assert len(lines) < inked.sum() / 5  # still far fewer lines than samples
-
-
-def test_trail_with_widths_grows_only_at_its_end_and_is_the_same_in_any_chunks():
-  rng = np.random.default_rng(4)
-  tip, inked = _wobbly_strokes(rng, strokes=3)
-  width = _brush_widths(tip, inked, rng)
-  trail, record = render.InkTrail(), _Record(tip, inked, width)
-  seen, seen_widths = np.zeros((0, 2, 3)), np.zeros(0)
-  for steps in range(5, len(tip) + 5, 5):
-    record.steps = min(steps, len(tip))
-    trail.update(record)
-    np.testing.assert_array_equal(trail.committed[:len(seen)], seen)
-    np.testing.assert_array_equal(trail.committed_widths[:len(seen)], seen_widths)
-    seen, seen_widths = trail.committed.copy(), trail.committed_widths.copy()
-  in_one_go = render.InkTrail()
-  _feed(in_one_go, _Record(tip, inked, width), chunk=len(tip))
-  np.testing.assert_array_equal(in_one_go.segments(), trail.segments())
-  np.testing.assert_array_equal(in_one_go.widths(), trail.widths())
-
-
-def test_contact_that_flickers_for_a_step_does_not_break_the_line():
-  t = np.linspace(0, 1, 200)[:, None]
-  tip = np.hstack([0.02 * t, 0.02 * t ** 2, 0 * t])
-  inked = np.ones(200, bool)
-  inked[100] = False
-  trail = render.InkTrail(tolerance_m=1e-3)  # wider than the 0.1 mm step
-  _feed(trail, _Record(tip, inked), chunk=7)
-  lines = trail.segments()
-  np.testing.assert_allclose(lines[1:, 0], lines[:-1, 1])
-
-
-def test_trail_coarsens_to_stay_under_its_line_budget():
-  tip, inked = _wobbly_strokes(np.random.default_rng(2), strokes=8)
-  trail = render.InkTrail(tolerance_m=1e-6, max_lines=200)
-  _feed(trail, _Record(tip, inked), chunk=50)
-  assert len(trail.committed) <= 200 and trail.generation >= 1
-  assert trail.tolerance_m > 1e-6
-  assert _point_to_lines(tip[inked], trail.segments()).max() <= 2 * trail.tolerance_m
-  np.testing.assert_allclose(trail.widths(), 5e-4, rtol=1e-12)  # the pen's, coarsened too
+from tests import ink_records
 
 
 @pytest.fixture(scope="module")
@@ -150,8 +22,8 @@ def test_a_frame_drawn_from_the_trail_equals_one_drawn_from_scratch(written_env,
   env = written_env
   tip, inked, width = (field.copy() for field in env.task.inked_since(0))
   if pen == "brush":  # 1 mm to 6 mm: lines 2 px to 3 px wide
-    width = _brush_widths(tip, inked, np.random.default_rng(5))
-  record = _Record(tip, inked, width)
+    width = ink_records.brush_widths(tip, inked, np.random.default_rng(5))
+  record = ink_records.Record(tip, inked, width)
   trail = render.InkTrail(env.task.surface)
   reused = render.Renderer(env.physics, "top_down", 640, 480, fast=True)
   scratch = render.Renderer(env.physics, "top_down", 640, 480, fast=True)
@@ -231,7 +103,7 @@ def _straight_stroke_record(env, start, end, width_m, samples=400):
   paper_z = env.task.ink_polylines()[0][0, 2]
   t = np.linspace(0, 1, samples)[:, None]
   tip = np.hstack([np.asarray(start) + t * (np.subtract(end, start)), np.full_like(t, paper_z)])
-  record = _Record(tip, np.ones(samples, bool), np.full(samples, width_m))
+  record = ink_records.Record(tip, np.ones(samples, bool), np.full(samples, width_m))
   record.steps = samples
   return record
 

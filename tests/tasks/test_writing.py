@@ -157,7 +157,8 @@ def test_same_seed_and_arguments_give_the_same_trajectory():
   second, _ = trajectory(7)
   np.testing.assert_array_equal(first, second)
   # A second episode of the same environment repeats the first.
-  timestep, again = env.reset(), []
+  env.reset()
+  again = []
   for _ in range(3000):
     again.append(env.step(np.zeros(6)).observation["pen_tip_pos"])
   np.testing.assert_array_equal(first, np.array(again))
