@@ -13,11 +13,12 @@ yet", not a traceback. Pure numpy: no MuJoCo needed.
 from robowriter_dmc.exercises.checking import Verdict
 from robowriter_dmc.exercises.dls import check_dls_step
 from robowriter_dmc.exercises.dls import check_manipulability
+from robowriter_dmc.exercises.force import check_admittance_step
 from robowriter_dmc.exercises.glyphs import check_grid_letter
 from robowriter_dmc.exercises.hop import check_pen_hop
 from robowriter_dmc.exercises.minjerk import check_minjerk
 from robowriter_dmc.exercises.minjerk import check_minjerk_duration
 from robowriter_dmc.exercises.projection import check_sphere_projection
 
-__all__ = ["Verdict", "check_dls_step", "check_grid_letter", "check_manipulability", "check_minjerk",
+__all__ = ["Verdict", "check_admittance_step", "check_dls_step", "check_grid_letter", "check_manipulability", "check_minjerk",
            "check_minjerk_duration", "check_pen_hop", "check_sphere_projection"]

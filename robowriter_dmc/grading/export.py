@@ -89,14 +89,29 @@ def save_json(data, path):
       f.write("\n")
 
 
-def plot_paper(task, path, title=None):
+def plot_paper(task, path, title=None, bounds=None):
   """Draws the ink seen from above, at its widths, over the planned strokes and the area, to `path`.
 
   A stroke 6 mm wide is 6 mm of the picture's paper wide; the narrowest line
   is `_PAPER_MIN_INK_PT` (a 0.5 mm ballpoint line is thinner than that). A
   brush's planned strokes are drawn as thin lines, so its thick and thin show
   over them, and its thinnest ink as it is.
+
+  Args:
+    task: a `WritingTask` after (part of) an episode.
+    path: the picture's file; its extension gives the format.
+    title: the picture's title; a default says what is drawn.
+    bounds: (x_min, y_min, x_max, y_max) of the paper to show, m: a close-up.
+      None shows the writing area and a margin.
+
+  Raises:
+    ValueError: if `bounds` is not four numbers with x_min < x_max and y_min < y_max.
   """
+  if bounds is not None:
+    if (np.shape(bounds) != (4,) or not np.all(np.isfinite(bounds)) or
+        not (bounds[0] < bounds[2] and bounds[1] < bounds[3])):
+      raise ValueError(f"bounds must be (x_min, y_min, x_max, y_max) in m, with x_min < x_max "
+                       f"and y_min < y_max; got {bounds!r}")
   is_brush = task.pen_mode == "brush"
   # A bare Figure, not pyplot: drawing a file must not change a notebook's backend.
   figure = figure_lib.Figure(figsize=(10, 5.6), dpi=120)
@@ -113,8 +128,10 @@ def plot_paper(task, path, title=None):
   ink = axes.add_collection(collections.LineCollection(pieces, colors="#141a73",
                                                        capstyle="round", joinstyle="round"))
   axes.set_aspect("equal")
-  axes.set_xlim(area.x_min_m - 0.03, area.x_max_m + 0.03)
-  axes.set_ylim(area.y_min_m - 0.03, area.y_max_m + 0.03)
+  x_min, y_min, x_max, y_max = bounds if bounds is not None else (
+      area.x_min_m - 0.03, area.y_min_m - 0.03, area.x_max_m + 0.03, area.y_max_m + 0.03)
+  axes.set_xlim(x_min, x_max)
+  axes.set_ylim(y_min, y_max)
   axes.set_xlabel("x (m)")
   axes.set_ylabel("y (m)")
   axes.set_title(title or "ink (dark) over the planned strokes (grey), seen from above")

@@ -6,6 +6,7 @@ import pytest
 from robowriter_dmc import exercises
 from robowriter_dmc.exercises import checking
 from robowriter_dmc.exercises import dls
+from robowriter_dmc.exercises import force as force_exercise
 
 
 def _not_yet(*_):
@@ -245,3 +246,43 @@ def test_a_wrong_hop_is_told_what_the_pen_would_do(wrong, says):
 
 def test_an_unfilled_hop_is_not_implemented_yet():
   assert exercises.check_pen_hop(_not_yet).message == checking.NOT_IMPLEMENTED
+
+
+# -- the pen's admittance ------------------------------------------------------
+
+def _admittance(e, force_n, setpoint_n, damping, step_s, bound):
+  error = min(max(setpoint_n - force_n, -setpoint_n), setpoint_n)
+  return min(max(e + error / damping * step_s, -bound), bound)
+
+
+def test_the_admittance_step_passes():
+  verdict = exercises.check_admittance_step(_admittance)
+  assert verdict, verdict
+  assert "(F* - F) / b" in verdict.message
+
+
+def test_the_reference_is_the_task_controllers_own_step():
+  # 0.4 N too light for 2 ms at b = 10: 0.08 mm deeper; a 9 N spike backs off at F*/b only.
+  assert force_exercise.reference_step(0.0, 0.6, 1.0, 10.0, 0.002, 0.015) == pytest.approx(8e-5)
+  assert force_exercise.reference_step(0.001, 9.0, 1.0, 10.0, 0.002, 0.015) == pytest.approx(8e-4)
+  assert force_exercise.reference_step(0.0149, 0.1, 1.0, 10.0, 0.002, 0.015) == 0.015
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda e, f, s, b, dt, bound: e - (s - f) / b * dt, "the sign is turned round"),
+    (lambda e, f, s, b, dt, bound: min(max(e + (s - f) / b * dt, -bound), bound),
+     "clip the force error at +-F*"),
+    (lambda e, f, s, b, dt, bound: e + min(max(s - f, -s), s) / b * dt,
+     "keep the correction within +-bound"),
+    (lambda e, f, s, b, dt, bound: e + (s - f) / b, "multiply it by the step dt"),
+    (lambda e, f, s, b, dt, bound: None, "does it `return` it?"),
+])
+def test_a_wrong_admittance_is_told_what_it_did(wrong, says):
+  verdict = exercises.check_admittance_step(wrong)
+  assert not verdict
+  assert says in verdict.message, verdict.message
+
+
+def test_an_unfilled_admittance_is_not_implemented_yet():
+  verdict = exercises.check_admittance_step(_not_yet)
+  assert not verdict and verdict.message == checking.NOT_IMPLEMENTED
