@@ -133,6 +133,10 @@ class SphereCap(surface_prop.SurfaceProp):
                group=3, rgba=(0, 0, 0, 0))
       self._patch_body = body
 
+  @property
+  def follows(self):
+    return self._patch_body is not None
+
   def follow(self, physics, surface, point, on_cap=True):
     """Puts the contact patch tangent to `surface` (where the sphere lies) under `point`.
 

@@ -20,6 +20,11 @@ class SurfaceProp(composer.Entity):
     """Keeps what the nib touches under `point` (the sphere's patch; the desk needs nothing)."""
 
   @property
+  def follows(self):
+    """Whether `follow` has anything to do: only a sphere's contact patch moves."""
+    return False
+
+  @property
   def body(self):
     """The MJCF body that carries the written surface."""
     return self._body

@@ -7,6 +7,8 @@ faults are then judged against the surface where it lies, and the sheet's
 bounds in its own frame.
 """
 
+import math
+
 from robowriter_dmc import surfaces
 from robowriter_dmc.physical import offset as offset_lib
 
@@ -33,12 +35,13 @@ class SurfacePlacement:
     if jitter:
       self.jitter_bounds = (offset_lib.PLANE_JITTER if isinstance(surface, surfaces.Plane)
                             else offset_lib.SPHERE_JITTER)
-    self.offset, self.surface = self._fixed, surface
+    self.surface = surface
+    self._set_offset(self._fixed)
 
   def new_episode(self, physics, prop, watch, random_state):
     """Places `prop` (and tells the fault `watch`) for a new episode."""
     if self.jitter_bounds is not None:
-      self.offset = offset_lib.SurfaceOffset.draw(random_state, self.jitter_bounds)
+      self._set_offset(offset_lib.SurfaceOffset.draw(random_state, self.jitter_bounds))
     prop.place(physics, self.offset, self._pivot)
     self.surface = self.offset.moved(self._planned, self._pivot)
     watch.move_surface(self.surface, self.to_sheet_frame if self.offset.yaw_rad else None)
@@ -58,9 +61,20 @@ class SurfacePlacement:
     return self.offset.carry(points, self._planned, self._pivot)
 
   def on_sheet(self, tip):
-    """Whether a (3,) tip is over the material, which takes ink."""
+    """Whether a (3,) tip is over the material, which takes ink.
+
+    `to_sheet_frame`'s x and y, in plain floats: it runs every step.
+    """
     x, y = float(tip[0]), float(tip[1])
-    if self.offset:
-      x, y, _ = self.to_sheet_frame(tip).tolist()
+    if self._undo_xy is not None:
+      px, py, dx, dy, cos, sin = self._undo_xy
+      u, v = x - px - dx, y - py - dy
+      x, y = u * cos + v * sin + px, v * cos - u * sin + py
     x_min, y_min, x_max, y_max = self.sheet_bounds
     return x_min <= x <= x_max and y_min <= y <= y_max
+
+  def _set_offset(self, offset):
+    self.offset = offset
+    moved = offset.dx_m or offset.dy_m or offset.yaw_rad  # in x and y (a height or radius is not)
+    self._undo_xy = (self._pivot[0], self._pivot[1], offset.dx_m, offset.dy_m,
+                     math.cos(offset.yaw_rad), math.sin(offset.yaw_rad)) if moved else None

@@ -228,7 +228,7 @@ class WritingTask(readouts.Readouts, composer.Task):
       joint_vel = self._controller.joint_velocity(self._model, data, self._tool_sample)
       ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s) + action
     data.ctrl[self._actuator_ids] = ctrl
-    if self._contact:  # what the nib touches, under it
+    if self._prop_follows:  # what the nib touches, under it (the sphere's patch)
       nib = data.site_xpos[self._tip_site_id]
       self._prop.follow(physics, self._placement.surface, nib, self._placement.on_sheet(nib))
 
@@ -308,6 +308,7 @@ class WritingTask(readouts.Readouts, composer.Task):
         self._kinematics.qpos_index)
     self._tip_site_id = int(physics.bind(self._pen.nib_tip_site).element_id)
     self._tool.bind(physics)
+    self._prop_follows = self._prop.follows
     self._model = physics.model.ptr
     self._data = physics.data.ptr
     self._bound_physics = physics
