@@ -18,6 +18,8 @@ import mujoco
 import numpy as np
 import tqdm
 
+from robowriter_dmc.tasks import actions
+
 # How often (steps) to update the progress bar.
 _PROGRESS_EVERY = 500
 
@@ -113,9 +115,11 @@ def _fast_loop(env, policy, bar, every_step, stride):
   random_state = env.random_state
   # pylint: disable-next=protected-access
   time_limit = getattr(env, "_time_limit", float("inf"))
-  action = np.zeros(env.action_spec().shape)
+  # Read-only zeros: the task's check passes them as they are.
+  action = actions.ZEROS if env.action_spec().shape == (6,) else np.zeros(env.action_spec().shape)
   substeps = int(round(env.control_timestep() / physics.timestep()))
   step = _stepper(physics)
+  data = physics.data.ptr  # MuJoCo's own: `physics.time()` costs a microsecond a step more
   steps, terminated = 0, False
   if every_step:
     every_step(env)
@@ -135,6 +139,6 @@ def _fast_loop(env, policy, bar, every_step, stride):
     if task.should_terminate_episode(physics):
       terminated = True
       break
-    if physics.time() >= time_limit:
+    if data.time >= time_limit:
       break
   return steps, terminated, time.perf_counter() - started

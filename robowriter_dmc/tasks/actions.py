@@ -19,6 +19,10 @@ ACTION_OFFSET_LIMIT_RAD = 0.05
 _REWARD_BOUND_M = 1e-3
 _REWARD_MARGIN_M = 5e-3
 _REWARD_SCALE = math.sqrt(-2.0 * math.log(0.1))
+# "Follow the plan": six zeros that cannot be changed, so `checked` takes them as they are
+# (the runner's zero actions; a policy's own zeros are checked like any action).
+ZEROS = np.zeros(6)
+ZEROS.flags.writeable = False
 
 
 def tracking_reward(distance_m):
@@ -46,6 +50,8 @@ def action_spec(external, joint_names):
 
 def checked(action, spec):
   """The action as (6,) float64 within `spec` (clipped), or a ValueError saying what is wrong."""
+  if action is ZEROS:
+    return action
   if isinstance(action, np.ndarray) and action.dtype == np.float64 and action.shape == (6,):
     if not np.count_nonzero(action):  # zeros, the common case: finite and within any bounds
       return action

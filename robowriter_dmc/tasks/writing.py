@@ -226,7 +226,9 @@ class WritingTask(readouts.Readouts, composer.Task):
       ctrl = controller_lib.servo_targets(q, action, self._step_and_lead_s)
     else:
       joint_vel = self._controller.joint_velocity(self._model, data, self._tool_sample)
-      ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s) + action
+      ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s)
+      if action is not actions.ZEROS:  # the offsets a policy adds
+        ctrl += action
     data.ctrl[self._actuator_ids] = ctrl
     if self._prop_follows:  # what the nib touches, under it (the sphere's patch)
       nib = data.site_xpos[self._tip_site_id]

@@ -9,6 +9,7 @@ import robowriter_dmc
 from robowriter_dmc import policies
 from robowriter_dmc import runner
 from robowriter_dmc.grading import report
+from robowriter_dmc.tasks import actions
 
 _JOINTS = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
 
@@ -170,8 +171,18 @@ def test_a_policy_is_found_by_name(tmp_path):
 
 def test_the_reward_is_dm_controls_tolerance_with_a_1_mm_bound_and_a_5_mm_margin():
   from dm_control.utils import rewards  # pylint: disable=g-import-not-at-top
-  from robowriter_dmc.tasks import actions  # pylint: disable=g-import-not-at-top
   for distance in (0.0, 5e-4, 1e-3, 1.5e-3, 3e-3, 6e-3, 1e-2, 0.1):
     expected = rewards.tolerance(distance, bounds=(0.0, 1e-3), margin=5e-3)
     assert actions.tracking_reward(distance) == pytest.approx(float(expected), rel=1e-12, abs=1e-15)
   assert actions.tracking_reward(6e-3) == pytest.approx(0.1)
+
+
+def test_the_runners_zeros_pass_as_they_are_and_cannot_be_changed():
+  spec = actions.action_spec(False, [f"joint_{k}" for k in range(6)])
+  assert actions.checked(actions.ZEROS, spec) is actions.ZEROS
+  with pytest.raises(ValueError, match="read-only"):
+    actions.ZEROS[0] = 1.0
+  policys_own = np.zeros(6)  # any other array is checked, however it began
+  policys_own[2] = np.nan
+  with pytest.raises(ValueError, match="finite"):
+    actions.checked(policys_own, spec)
