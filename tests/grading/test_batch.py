@@ -67,7 +67,7 @@ def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
   ])
   before = set(os.listdir(tmp_path))
   code = cli.main(["batch", roster, "--out", str(out), "--jobs", "2", "--no-video",
-                   "--row-timeout", "40", "--quiet"])
+                   "--row-timeout", "20", "--quiet"])  # a row takes about 5 s here
   assert code == 1
   summary = _summary(out)
   status = {key: row["status"] for key, row in summary.items()}
