@@ -157,8 +157,6 @@ class Plan:
     table = dict(move=np.zeros(ticks, int), position=np.zeros((ticks, 3)),
                  velocity=np.zeros((ticks, 3)), cartesian=np.zeros(ticks, bool),
                  pen_down=np.zeros(ticks, bool))
-    # What `locate` returns at each Cartesian tick, made once: the table's rows.
-    self._tick_samples = [None] * ticks
     for tick in range(ticks):
       k, sample = self._sample(tick * clock_s)
       table["move"][tick] = k
@@ -166,9 +164,14 @@ class Plan:
         table["cartesian"][tick] = True
         table["position"][tick], table["velocity"][tick] = sample.tip_pos, sample.tip_vel
         table["pen_down"][tick] = sample.pen_down
-        self._tick_samples[tick] = (k, PlanSample(pen_down=sample.pen_down,
-                                                  tip_pos=table["position"][tick],
-                                                  tip_vel=table["velocity"][tick]))
+    for column in table.values():
+      column.flags.writeable = False  # `locate` hands out its rows: nobody may change them
+    # What `locate` returns at each Cartesian tick, made once: the table's rows.
+    self._tick_samples = [None] * ticks
+    for tick in np.flatnonzero(table["cartesian"]).tolist():
+      self._tick_samples[tick] = (int(table["move"][tick]), PlanSample(
+          pen_down=bool(table["pen_down"][tick]), tip_pos=table["position"][tick],
+          tip_vel=table["velocity"][tick]))
     return table
 
   def move_index(self, t):

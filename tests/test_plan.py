@@ -67,6 +67,18 @@ def test_plan_at_walks_the_moves_continuously(moves):
   np.testing.assert_allclose(whole.at(whole.duration_s + 10).tip_pos, moves[-1].end)
 
 
+def test_the_tabulated_samples_are_the_plans_own_and_cannot_be_changed(moves):
+  tabulated, computed = plan.Plan(moves, clock_s=0.002), plan.Plan(moves)
+  t = 0.002 * 40
+  sample = tabulated.at(t)
+  np.testing.assert_allclose(sample.tip_pos, computed.at(t).tip_pos, atol=1e-12)
+  with pytest.raises(ValueError, match="read-only"):
+    sample.tip_pos[0] += 1.0  # a caller's slip would move the plan's target for everyone
+  copy = tabulated.table()["position"]
+  copy[40] += 1.0  # the table's copies are the caller's own
+  np.testing.assert_allclose(tabulated.at(t).tip_pos, computed.at(t).tip_pos, atol=1e-12)
+
+
 def test_velocity_is_the_derivative_of_position(moves):
   move = next(m for m in moves if m.pen_down and m.duration_s > 0.2)
   t = np.linspace(0.01, move.duration_s - 0.01, 400)
