@@ -33,8 +33,10 @@ def xdisplay():
     path = f"/tmp/.X11-unix/X{number}"
     if os.path.exists(f"/tmp/.X{number}-lock") or os.path.exists(path):
       continue
+    # -noreset: without it the server resets whenever its last client leaves (a screenshot,
+    # a finished viewer), and a viewer connecting during that reset is refused.
     server = subprocess.Popen([xvfb, f":{number}", "-screen", "0", "1280x1024x24",
-                               "-nolisten", "tcp"],
+                               "-nolisten", "tcp", "-noreset"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 20
     while server.poll() is None and time.monotonic() < deadline and not _accepts(path):
