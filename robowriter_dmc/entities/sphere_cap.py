@@ -76,6 +76,7 @@ class SphereCap(surface_prop.SurfaceProp):
         "geom", name="cap", type="mesh", mesh=self._mesh, material="surface")
     self._contact, self._patch_body = contact, None
     self._patch_physics = self._patch_data = self._patch_mocap = None
+    self._parked = False
 
   def place(self, physics, offset, pivot_xy):
     """Moves the cap by `offset` (an `offset.SurfaceOffset`), re-curving its mesh for `dr_m`.
@@ -137,11 +138,19 @@ class SphereCap(surface_prop.SurfaceProp):
   def follows(self):
     return self._patch_body is not None
 
-  def follow(self, physics, surface, point, on_cap=True):
+  def initialize_episode(self, physics, random_state):
+    """Parks the contact patch (the arm starts far above the cap)."""
+    del random_state
+    if self._patch_body is not None:
+      physics.bind(self._patch_body).mocap_pos = _PARKED
+      self._parked = True
+
+  def follow(self, physics, surface, point, on_cap=True, distance_m=None):
     """Puts the contact patch tangent to `surface` (where the sphere lies) under `point`.
 
     Away from the cap (`on_cap` False) or far above or below the surface, the
     patch is parked out of reach: there is no sphere to touch there.
+    `distance_m` is `surface.signed_distance(point)`, where the caller has it.
     """
     if self._patch_body is None:
       return
@@ -150,10 +159,13 @@ class SphereCap(surface_prop.SurfaceProp):
       self._patch_data = physics.data.ptr
       self._patch_mocap = int(physics.bind(self._patch_body).mocapid)
     data, mocap = self._patch_data, self._patch_mocap
-    distance = surface.signed_distance(point)
+    distance = surface.signed_distance(point) if distance_m is None else distance_m
     if not on_cap or not -_PATCH_HALF_M < distance < _PATCH_HALF_M:
-      data.mocap_pos[mocap] = _PARKED
+      if not self._parked:
+        data.mocap_pos[mocap] = _PARKED
+        self._parked = True
       return
+    self._parked = False
     top = surface.project_point(float(point[0]), float(point[1]))
     data.mocap_pos[mocap] = top
     data.mocap_quat[mocap] = _quat_from_z(*surface.normal_at(top).tolist())

@@ -16,8 +16,11 @@ class SurfaceProp(composer.Entity):
     """Attaches the prop to `arena`."""
     arena.attach(self)
 
-  def follow(self, physics, surface, point, on_cap=True):
-    """Keeps what the nib touches under `point` (the sphere's patch; the desk needs nothing)."""
+  def follow(self, physics, surface, point, on_cap=True, distance_m=None):
+    """Keeps what the nib touches under `point` (the sphere's patch; the desk needs nothing).
+
+    `distance_m`: `surface.signed_distance(point)`, where the caller has it already.
+    """
 
   @property
   def follows(self):

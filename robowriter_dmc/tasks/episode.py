@@ -33,8 +33,9 @@ def pen_axes(pen_mode, surface, points):
   """The pen axis wanted at (N, 3) points (or one (3,) point): down, or into the surface."""
   if pen_mode == "vertical":
     return _PEN_DOWN_AXIS
-  axes = -surface.normal(points)
-  return axes[0] if np.ndim(points) == 1 else axes
+  if np.ndim(points) == 1:  # the per-step case
+    return -surface.normal_at(points)
+  return -surface.normal(points)
 
 
 def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s):

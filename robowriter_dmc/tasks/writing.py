@@ -230,9 +230,6 @@ class WritingTask(readouts.Readouts, composer.Task):
       if action is not actions.ZEROS:  # the offsets a policy adds
         ctrl += action
     data.ctrl[self._actuator_ids] = ctrl
-    if self._prop_follows:  # what the nib touches, under it (the sphere's patch)
-      nib = data.site_xpos[self._tip_site_id]
-      self._prop.follow(physics, self._placement.surface, nib, self._placement.on_sheet(nib))
 
   def after_step(self, physics, random_state):
     data = self._data
@@ -248,7 +245,8 @@ class WritingTask(readouts.Readouts, composer.Task):
     self._advance_plan()
     q = data.qpos[kin.qpos_index]
     qd = data.qvel[kin.dof_index]
-    if ink_width and not self._placement.on_sheet(tip):
+    over_sheet = bool(ink_width or self._prop_follows) and self._placement.on_sheet(tip)
+    if not over_sheet:
       ink_width = 0.0
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
     self._recorder.append(data.time, tip, self._target_pos, self._pen_down, self._move_index,
@@ -258,6 +256,8 @@ class WritingTask(readouts.Readouts, composer.Task):
       self._fault, self._done = fault, True
       return
     self._tool_sample = self._tool.command(self._sample, self._plan_s)  # from this step's touch
+    if self._prop_follows:  # what the nib touches in the next step, under it (the sphere's patch)
+      self._prop.follow(physics, self._placement.surface, tip, over_sheet, distance)
     self._done = (self._plan_s >= self._plan.duration_s and
                   np.abs(q - ur5e.START_POSE).max() < _AT_REST_RAD and
                   np.abs(qd).max() < _AT_REST_RADPS)

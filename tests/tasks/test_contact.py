@@ -62,6 +62,21 @@ def test_the_sphere_is_touched_where_it_lies_and_nowhere_else():
   assert np.abs(record["surface_distance"][touching]).max() < 1.5e-3
 
 
+def test_the_spheres_patch_waits_parked_until_the_nib_comes_near():
+  env = robowriter_dmc.load("sphere_text", task_kwargs=dict(text="Hi", contact=True))
+  patch = lambda: env.physics.named.data.mocap_pos["sphere_cap_patch"]  # pylint: disable=unnecessary-lambda-assignment
+  for _ in range(2):  # a reset after the episode's end parks it again
+    env.reset()
+    assert patch()[2] < -1.0  # out of every reach (not at the model's origin)
+    while patch()[2] < -1.0:
+      env.step(np.zeros(env.action_spec().shape))
+    # It came up under the nib as the nib came within its reach of the sphere.
+    record = env.task.tip_record()
+    assert np.hypot(*(patch()[:2] - record["tip"][-1, :2])) < 1e-9
+    assert abs(record["surface_distance"][-1]) < 0.01 < abs(record["surface_distance"][-2])
+    runner.run_episode(env)  # to its end, the nib far above the cap again
+
+
 @pytest.mark.parametrize("dz_m", [0.01, -0.01])
 def test_force_feedback_finds_a_sheet_that_is_higher_or_lower(dz_m):
   env = _finished("plane_text", (0.0, 0.0, dz_m, 0.0))
