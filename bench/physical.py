@@ -15,6 +15,7 @@ import argparse
 import math
 import os
 import platform
+import time
 
 # One core, one BLAS thread: the real-time factor is a single core's.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -22,6 +23,7 @@ if hasattr(os, "sched_setaffinity"):
   os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
 
 # pylint: disable=g-import-not-at-top,wrong-import-position
+import mujoco
 import numpy as np
 
 import robowriter_dmc
@@ -62,6 +64,19 @@ def _ink_width_mm(task):
   return f"{every.min():.1f}-{every.max():.1f}"
 
 
+def _mujoco_step_us(steps=20000):
+  """The contact model's bare step (no Python between steps), the best of three, us."""
+  env = robowriter_dmc.load("plane_name", task_kwargs={"contact": True})
+  env.reset()
+  model, data = env.physics.model.ptr, env.physics.data.ptr
+  best = math.inf
+  for _ in range(3):
+    started = time.perf_counter()
+    mujoco.mj_step(model, data, nstep=steps)
+    best = min(best, time.perf_counter() - started)
+  return best / steps * 1e6
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument("--json", help="also write the figures to this JSON file")
@@ -74,7 +89,9 @@ def main():
     failed = [c.name for c in checks.check_episode(env.task, task_name) if not c.passed]
     label = task_name + "".join(f", {k}={v}" for k, v in kwargs.items())
     rows.append(dict(case=label, failed=failed, ink_width_mm=_ink_width_mm(env.task), **figures))
-  print(f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}")
+  print(f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}; "
+        f"MuJoCo's own step of plane_name with contact, in C: {_mujoco_step_us():.1f} us "
+        "(a yardstick of the machine's speed, which varies from day to day)")
   print("| case | x real time | ink coverage | on sheet max mm | line RMS mm | force mean N | "
         "force RMS error N | force min-max N | steady min-max N | ink width mm | failed checks |")
   print("|---" * 11 + "|")

@@ -21,6 +21,10 @@ _GRID = (41, 25)
 # Half the side of the tangent patch the nib touches, m, and where it waits.
 _PATCH_HALF_M = 0.01
 _PARKED = np.array([0.0, 0.0, -10.0])
+# How far the patch's top may drop below the sphere under the nib before it is
+# laid again: a tangent plane d away from its point lies d^2 / 2R under the
+# sphere (1 um: every 1.6 mm of the nib's way at 1.3 m radius), m.
+_PATCH_SAG_M = 1e-6
 
 
 def cap_mesh(surface, bounds, thickness_m, grid=_GRID):
@@ -76,7 +80,7 @@ class SphereCap(surface_prop.SurfaceProp):
         "geom", name="cap", type="mesh", mesh=self._mesh, material="surface")
     self._contact, self._patch_body = contact, None
     self._patch_physics = self._patch_data = self._patch_mocap = None
-    self._parked = False
+    self._parked, self._laid_on, self._laid_xy = False, None, None
 
   def place(self, physics, offset, pivot_xy):
     """Moves the cap by `offset` (an `offset.SurfaceOffset`), re-curving its mesh for `dr_m`.
@@ -148,9 +152,11 @@ class SphereCap(surface_prop.SurfaceProp):
   def follow(self, physics, surface, point, on_cap=True, distance_m=None):
     """Puts the contact patch tangent to `surface` (where the sphere lies) under `point`.
 
-    Away from the cap (`on_cap` False) or far above or below the surface, the
-    patch is parked out of reach: there is no sphere to touch there.
-    `distance_m` is `surface.signed_distance(point)`, where the caller has it.
+    It is laid again once the nib has gone so far that its top would lie more
+    than `_PATCH_SAG_M` under the sphere. Away from the cap (`on_cap` False)
+    or far above or below the surface, the patch is parked out of reach: there
+    is no sphere to touch there. `distance_m` is `surface.signed_distance(point)`,
+    where the caller has it.
     """
     if self._patch_body is None:
       return
@@ -165,8 +171,13 @@ class SphereCap(surface_prop.SurfaceProp):
         data.mocap_pos[mocap] = _PARKED
         self._parked = True
       return
-    self._parked = False
-    top = surface.project_point(float(point[0]), float(point[1]))
+    x, y = float(point[0]), float(point[1])
+    if not self._parked and surface is self._laid_on:
+      lx, ly = self._laid_xy
+      if (x - lx)**2 + (y - ly)**2 < 2.0 * surface.radius_m * _PATCH_SAG_M:
+        return
+    self._parked, self._laid_on, self._laid_xy = False, surface, (x, y)
+    top = surface.project_point(x, y)
     data.mocap_pos[mocap] = top
     data.mocap_quat[mocap] = _quat_from_z(*surface.normal_at(top).tolist())
 

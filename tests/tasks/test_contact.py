@@ -77,6 +77,26 @@ def test_the_spheres_patch_waits_parked_until_the_nib_comes_near():
     runner.run_episode(env)  # to its end, the nib far above the cap again
 
 
+def test_under_the_nib_the_spheres_patch_lies_on_the_sphere():
+  env = robowriter_dmc.load("sphere_text", task_kwargs=dict(text="Hi", contact=True))
+  env.reset()
+  named, sphere = env.physics.named.data, env.task.surface
+  sags, laid = [], set()
+  for _ in range(2500):  # the approach and the first strokes
+    env.step(np.zeros(env.action_spec().shape))
+    top = named.mocap_pos["sphere_cap_patch"]
+    if top[2] < -1.0:
+      continue
+    normal = np.empty(9)
+    mujoco.mju_quat2Mat(normal, named.mocap_quat["sphere_cap_patch"])
+    under = sphere.project_point(*env.task.tip_record()["tip"][-1, :2])
+    sags.append(abs(np.dot(normal[2::3], under - top)))  # the patch's face from the sphere
+    laid.add(tuple(top))
+  # Laid again as the nib writes, never lying more than a micrometre off the sphere.
+  assert len(sags) > 500 and 50 < len(laid) < len(sags) / 2
+  assert max(sags) < 1.01e-6, max(sags)
+
+
 @pytest.mark.parametrize("dz_m", [0.01, -0.01])
 def test_force_feedback_finds_a_sheet_that_is_higher_or_lower(dz_m):
   env = _finished("plane_text", (0.0, 0.0, dz_m, 0.0))
