@@ -80,7 +80,7 @@ class SphereCap(surface_prop.SurfaceProp):
         "geom", name="cap", type="mesh", mesh=self._mesh, material="surface")
     self._contact, self._patch_body = contact, None
     self._patch_physics = self._patch_data = self._patch_mocap = None
-    self._parked, self._laid_on, self._laid_xy = False, None, None
+    self._laid_on = self._laid_xy = None  # the surface and (x, y) the patch was laid at; None: parked
 
   def place(self, physics, offset, pivot_xy):
     """Moves the cap by `offset` (an `offset.SurfaceOffset`), re-curving its mesh for `dr_m`.
@@ -147,16 +147,15 @@ class SphereCap(surface_prop.SurfaceProp):
     del random_state
     if self._patch_body is not None:
       physics.bind(self._patch_body).mocap_pos = _PARKED
-      self._parked = True
+      self._laid_on = None
 
-  def follow(self, physics, surface, point, on_cap=True, distance_m=None):
+  def follow(self, physics, surface, point, distance_m, on_cap):
     """Puts the contact patch tangent to `surface` (where the sphere lies) under `point`.
 
     It is laid again once the nib has gone so far that its top would lie more
     than `_PATCH_SAG_M` under the sphere. Away from the cap (`on_cap` False)
     or far above or below the surface, the patch is parked out of reach: there
-    is no sphere to touch there. `distance_m` is `surface.signed_distance(point)`,
-    where the caller has it.
+    is no sphere to touch there. `distance_m` is `surface.signed_distance(point)`.
     """
     if self._patch_body is None:
       return
@@ -165,18 +164,17 @@ class SphereCap(surface_prop.SurfaceProp):
       self._patch_data = physics.data.ptr
       self._patch_mocap = int(physics.bind(self._patch_body).mocapid)
     data, mocap = self._patch_data, self._patch_mocap
-    distance = surface.signed_distance(point) if distance_m is None else distance_m
-    if not on_cap or not -_PATCH_HALF_M < distance < _PATCH_HALF_M:
-      if not self._parked:
+    if not on_cap or not -_PATCH_HALF_M < distance_m < _PATCH_HALF_M:
+      if self._laid_on is not None:
         data.mocap_pos[mocap] = _PARKED
-        self._parked = True
+        self._laid_on = None
       return
     x, y = float(point[0]), float(point[1])
-    if not self._parked and surface is self._laid_on:
+    if surface is self._laid_on:
       lx, ly = self._laid_xy
       if (x - lx)**2 + (y - ly)**2 < 2.0 * surface.radius_m * _PATCH_SAG_M:
         return
-    self._parked, self._laid_on, self._laid_xy = False, surface, (x, y)
+    self._laid_on, self._laid_xy = surface, (x, y)
     top = surface.project_point(x, y)
     data.mocap_pos[mocap] = top
     data.mocap_quat[mocap] = _quat_from_z(*surface.normal_at(top).tolist())

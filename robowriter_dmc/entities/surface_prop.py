@@ -16,10 +16,15 @@ class SurfaceProp(composer.Entity):
     """Attaches the prop to `arena`."""
     arena.attach(self)
 
-  def follow(self, physics, surface, point, on_cap=True, distance_m=None):
+  def follow(self, physics, surface, point, distance_m, on_cap):
     """Keeps what the nib touches under `point` (the sphere's patch; the desk needs nothing).
 
-    `distance_m`: `surface.signed_distance(point)`, where the caller has it already.
+    Args:
+      physics: the environment's physics.
+      surface: the `Surface` where it really lies.
+      point: (3,) the nib, m.
+      distance_m: `surface.signed_distance(point)`, m.
+      on_cap: whether `point` is over the material.
     """
 
   @property

@@ -257,7 +257,7 @@ class WritingTask(readouts.Readouts, composer.Task):
       return
     self._tool_sample = self._tool.command(self._sample, self._plan_s)  # from this step's touch
     if self._prop_follows:  # what the nib touches in the next step, under it (the sphere's patch)
-      self._prop.follow(physics, self._placement.surface, tip, over_sheet, distance)
+      self._prop.follow(physics, self._placement.surface, tip, distance, over_sheet)
     self._done = (self._plan_s >= self._plan.duration_s and
                   np.abs(q - ur5e.START_POSE).max() < _AT_REST_RAD and
                   np.abs(qd).max() < _AT_REST_RADPS)
