@@ -4,6 +4,7 @@
     robowriter run sphere_text --text "Hello" --out out/
     robowriter run plane_text --policy my_controller.py:make_policy
     robowriter batch class.csv --out graded/ --jobs 2
+    robowriter batch class.csv --out graded/ --rubric examples/rubric.toml
     robowriter view plane_text --text "Hi"
     robowriter fonts fetch
     robowriter fonts list
@@ -22,6 +23,10 @@ from robowriter_dmc.grading import batch as batch_lib
 from robowriter_dmc.grading import bundle
 from robowriter_dmc.grading import gallery
 from robowriter_dmc.grading import roster as roster_lib
+from robowriter_dmc.grading import rubric as rubric_lib
+
+_RUBRIC_HELP = ("the course's rubric: each check's limit and points, checks left out not judged "
+                "(TOML; docs/grading.md)")
 
 
 def _parse(argv):
@@ -67,6 +72,7 @@ def _parse(argv):
   run.add_argument("--speed", type=float, default=1.0,
                    help="video playback speed: 2 plays twice as fast as it happened (default 1)")
   run.add_argument("--quiet", action="store_true", help="no progress bar")
+  run.add_argument("--rubric", metavar="RUBRIC.toml", help=_RUBRIC_HELP)
   batch = commands.add_parser("batch", help="run a class's roster: a bundle per row, "
                               "DIR/summary.csv and the gallery DIR/index.html")
   batch.add_argument("roster", help="CSV with a header: id,task and any of "
@@ -79,6 +85,7 @@ def _parse(argv):
   batch.add_argument("--dask", metavar="ADDRESS",
                      help="run the rows on this Dask scheduler (e.g. tcp://10.0.0.5:8786)")
   batch.add_argument("--quiet", action="store_true", help="no progress bar")
+  batch.add_argument("--rubric", metavar="RUBRIC.toml", help=_RUBRIC_HELP)
   view = commands.add_parser("view", help="watch a task being written, live, in a window")
   viewer.add_arguments(view)
   return parser.parse_args(argv)
@@ -149,9 +156,11 @@ def _batch(args):
   # A batch stopped with SIGTERM stops its rows too and leaves whole files only.
   signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
   try:
+    rubric = rubric_lib.read(args.rubric) if args.rubric else None
     rows = roster_lib.read(args.roster)
     results = batch_lib.run(rows, args.out, jobs=args.jobs, row_timeout_s=args.row_timeout,
-                            video=not args.no_video, dask_address=args.dask, quiet=args.quiet)
+                            video=not args.no_video, dask_address=args.dask, quiet=args.quiet,
+                            rubric=rubric)
   except ValueError as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
@@ -170,6 +179,7 @@ def _run(args):
     video_size = _size("--video-size", args.video_size)
     if not (args.fps > 0 and args.speed > 0):
       raise ValueError(f"--fps and --speed must be positive, got {args.fps} and {args.speed}")
+    rubric = rubric_lib.read(args.rubric) if args.rubric else None
     make_policy = policies.load_policy(args.policy) if args.policy else None
     env = suite.load(args.task, task_kwargs=_task_kwargs(args))
     bundle.check_cameras(env, cameras)
@@ -181,7 +191,7 @@ def _run(args):
                         report_extra=dict(task_kwargs=_task_kwargs(args), policy=args.policy),
                         cameras=cameras, image_size=image_size, video=args.video,
                         video_size=video_size, fps=args.fps, speed=args.speed,
-                        progress=not args.quiet)
+                        progress=not args.quiet, rubric=rubric)
   report, run = result.report, result.run
   print(f"{args.task}: wrote {', '.join(result.files)}")
   print(f"  simulated {report['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
@@ -198,7 +208,8 @@ def _run(args):
                 f": measured {check['measured']:.4g} {check['unit']}, limit {check['limit']:g}")
     print(f"robowriter: FAILED {check['name']} ({check['description']}){measured}",
           file=sys.stderr)
-  print(f"  {len(report['checks']) - len(failed)}/{len(report['checks'])} checks passed")
+  print(f"  {len(report['checks']) - len(failed)}/{len(report['checks'])} checks passed, "
+        f"{report['score']:g}/{report['max_score']:g} points")
   return 0 if report["passed"] else 1
 
 

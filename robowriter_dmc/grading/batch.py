@@ -7,13 +7,16 @@ A row runs into a hidden `DIR/.partial-ID-*` folder that is renamed to
 folder named after an id is always whole. Run the batch again after an
 interruption and it keeps the finished rows whose roster row is unchanged,
 clears what was half-written and runs the rest. `DIR/summary.csv` and
-`DIR/index.html` are rewritten after every row.
+`DIR/index.html` are rewritten after every row. With a rubric every row's run
+is graded by it, and a changed rubric regrades the rows. Every row that ran
+has Gradescope's `DIR/ID/results.json` (an error's: no points, the reason).
 
 With a Dask address the rows run on the cluster's workers instead (each
 needs robowriter_dmc installed); their bundles come back to this machine.
 """
 
 import concurrent.futures
+import dataclasses
 import json
 import os
 import shutil
@@ -28,6 +31,7 @@ import tqdm
 
 from robowriter_dmc.grading import export
 from robowriter_dmc.grading import gallery
+from robowriter_dmc.grading import gradescope
 from robowriter_dmc.grading import summary as summary_lib
 
 DEFAULT_ROW_TIMEOUT_S = 600.0
@@ -36,7 +40,7 @@ _PARTIAL = ".partial-"
 
 
 def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=True,
-        dask_address=None, quiet=False):
+        dask_address=None, quiet=False, rubric=None):
   """Runs the rows and writes DIR/ID bundles, DIR/summary.csv and DIR/index.html.
 
   Args:
@@ -47,6 +51,8 @@ def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=Tru
     video: write each run's video (the gallery links it).
     dask_address: a Dask scheduler's address, to run the rows there.
     quiet: no progress bar (there is none when stderr is not a terminal).
+    rubric: a `rubric.Rubric` every row's run is graded by, or None for the
+      brief's limits.
 
   Returns:
     The result dict of every row, in roster order (see `summary`).
@@ -55,6 +61,8 @@ def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=Tru
     raise ValueError(f"jobs must be a whole number >= 1, got {jobs!r}")
   if not row_timeout_s > 0:
     raise ValueError(f"the row timeout must be positive seconds, got {row_timeout_s!r}")
+  if rubric is not None:  # each row's run gets it, and its digest is in each row's spec
+    rows = [dataclasses.replace(row, rubric=rubric) for row in rows]
   runner = _DaskRows(dask_address) if dask_address else _LocalRows(jobs)
   os.makedirs(out_dir, exist_ok=True)
   _remove_partial(out_dir)  # what an interrupted batch left half-written
@@ -104,8 +112,8 @@ def _kept_result(row, out_dir):
 
 def _error_result(row, error, wall_s=None):
   return dict(id=row.id, task=row.task, text=row.text, policy=row.policy, status="error",
-              passed=False, error=error, wall_s=wall_s, checks=[], files={}, report={},
-              spec=row.spec())
+              passed=False, error=error, wall_s=wall_s, score=None, max_score=None, checks=[],
+              files={}, report={}, spec=row.spec())
 
 
 def _publish_row(row, outcome, out_dir):
@@ -114,15 +122,19 @@ def _publish_row(row, outcome, out_dir):
   report = outcome.get("report")
   if report is None:
     result = _error_result(row, outcome["error"], wall_s=outcome["wall_s"])
+    gradescope.save(gradescope.error_results(outcome["error"]), work_dir)
+    result["files"] = {"results": f"{row.id}/{gradescope.RESULTS_FILE}"}
   else:
     status = "passed" if report.get("passed") else "failed"
     names = os.listdir(work_dir)
     files = {role: f"{row.id}/{name}" for role, name in
              (("picture", f"{row.task}.png"), ("paper", f"{row.task}_paper.png"),
               ("page", f"{row.task}.html"), ("video", f"{row.task}.mp4"),
-              ("report", f"{row.task}_report.json")) if name in names}
+              ("report", f"{row.task}_report.json"), ("results", gradescope.RESULTS_FILE))
+             if name in names}
     result = dict(id=row.id, task=row.task, text=row.text, policy=row.policy, status=status,
                   passed=status == "passed", error=outcome["error"], wall_s=outcome["wall_s"],
+                  score=report.get("score"), max_score=report.get("max_score"),
                   checks=report.get("checks", []), files=files, report=report, spec=row.spec())
   export.save_json(result, os.path.join(work_dir, ROW_FILE))
   export.make_public(work_dir, 0o777)  # mkdtemp makes it private

@@ -8,7 +8,8 @@ own controller or a policy) and writes, for a task named TASK:
 - TASK_paper.png: the ink over the planned strokes, seen from above;
 - TASK_joints.png: joint angles, speeds and accelerations against time;
 - TASK_trajectory.npz: the per-step arrays;
-- TASK_report.json: the figures, a check per requirement, and `passed`;
+- TASK_report.json: the figures, a check per requirement, `passed` and the score;
+- results.json: the checks as Gradescope's autograder results;
 - TASK.html: all of it on one page.
 
 `robowriter run` is this function on the command line.
@@ -21,6 +22,7 @@ from robowriter_dmc import render
 from robowriter_dmc import runner
 from robowriter_dmc.grading import checks as checks_lib
 from robowriter_dmc.grading import export
+from robowriter_dmc.grading import gradescope
 from robowriter_dmc.grading import joints
 from robowriter_dmc.grading import page
 from robowriter_dmc.grading import report
@@ -58,7 +60,7 @@ def check_cameras(env, cameras):
 
 def write(env, task_name, out_dir, policy=None, *, report_extra=None,
           cameras=DEFAULT_CAMERAS, image_size=(1280, 960), video=False, video_size=(640, 480),
-          fps=30.0, speed=1.0, progress=False):
+          fps=30.0, speed=1.0, progress=False, rubric=None):
   """Runs an episode of `env` and writes its bundle into `out_dir`.
 
   Args:
@@ -75,6 +77,8 @@ def write(env, task_name, out_dir, policy=None, *, report_extra=None,
     fps: video frames per second.
     speed: video playback speed (2 plays twice as fast as it happened).
     progress: show a progress bar over the episode.
+    rubric: a `rubric.Rubric` (the course's limits and points), or None for
+      the brief's limits at a point each.
 
   Returns:
     A `Bundle`.
@@ -101,9 +105,14 @@ def write(env, task_name, out_dir, policy=None, *, report_extra=None,
   joints.plot(env.task, stem + "_joints.png",
               title=f"{task_name}: joint angles, speeds and accelerations")
   trajectory.save(env.task, stem + "_trajectory.npz")
-  grading = checks_lib.summary(checks_lib.check_episode(env.task, task_name, run.terminated))
+  checks = checks_lib.check_episode(env.task, task_name, run.terminated, rubric, figures)
+  grading = checks_lib.summary(checks)
   report_dict = dict(task=task_name, **(report_extra or {}), **figures,
                      terminated=run.terminated, **grading)
+  if rubric is not None:
+    report_dict["rubric"] = dict(path=rubric.path, sha256=rubric.sha256)
+  # Before the report: a row whose report is there has its results too.
+  written.append(gradescope.save(gradescope.results(task_name, checks, run.fault), out_dir))
   export.save_json(report_dict, stem + "_report.json")
   page.write(stem + ".html", task_name, report_dict,
              dict(picture=task_name + ".png", paper=task_name + "_paper.png",

@@ -39,6 +39,8 @@ def render(task_name, report, files):
   """
   passed = report.get("passed")
   verdict = ("<span class='pass'>PASSED</span>" if passed else "<span class='fail'>FAILED</span>")
+  if report.get("max_score") is not None:
+    verdict += f" · {_number(report['score'])} / {_number(report['max_score'])} points"
   rows = []
   for check in report.get("checks", []):
     mark = "pass" if check["passed"] else "fail"

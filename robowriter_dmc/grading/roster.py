@@ -39,6 +39,7 @@ class Row:
     options: the non-empty option cells, by column.
     policy: "MODULE:FUNCTION" (a file path made absolute), or None.
     error: why the row cannot run, or None.
+    rubric: the batch's `rubric.Rubric`, or None for the brief's limits.
   """
   line: int
   id: str
@@ -46,6 +47,7 @@ class Row:
   options: dict
   policy: str = None
   error: str = None
+  rubric: object = None
 
   @property
   def text(self):
@@ -63,16 +65,20 @@ class Row:
         arguments += [f"--{column.replace('_', '-')}", value]
     if self.policy:
       arguments += ["--policy", self.policy]
+    if self.rubric:
+      arguments += ["--rubric", self.rubric.path]
     return arguments
 
   def spec(self):
     """What decides the run's result: a finished run with the same spec is not redone.
 
     A policy file's contents are part of it (as a SHA-256), so a student's
-    corrected controller is run again.
+    corrected controller is run again; so are the rubric's, so a changed
+    rubric regrades.
     """
     return dict(task=self.task, options=dict(sorted(self.options.items())), policy=self.policy,
-                policy_sha256=_file_digest(self.policy))
+                policy_sha256=_file_digest(self.policy),
+                rubric_sha256=self.rubric.sha256 if self.rubric else None)
 
 
 def read(path):

@@ -1,7 +1,8 @@
 """The class's results as one table: DIR/summary.csv, a row per roster row.
 
 Columns: the row's id, task, text, policy, status (passed, failed or error),
-passed, error and wall_s; then, for every check any row has, its verdict
+passed, error, wall_s, score and max_score (the rubric's points; without
+one, a point a check); then, for every check any row has, its verdict
 (`CHECK`: pass or fail) and measured value (`CHECK_measured`); then every
 number of the runs' reports (figures such as `pen_down_line_error_rms_mm`).
 A cell is empty where a row has no such value (an error row has no checks).
@@ -11,7 +12,8 @@ import csv
 
 from robowriter_dmc.grading import export
 
-_FIRST = ("id", "task", "text", "policy", "status", "passed", "error", "wall_s")
+_FIRST = ("id", "task", "text", "policy", "status", "passed", "error", "wall_s", "score",
+          "max_score")
 
 
 def table(results):

@@ -18,7 +18,7 @@ from tests import browser
 
 _BUNDLE = {"plane_text.png", "plane_text_overview.png", "plane_text_paper.png",
            "plane_text_joints.png", "plane_text_trajectory.npz", "plane_text_report.json",
-           "plane_text.html", batch.ROW_FILE}
+           "plane_text.html", "results.json", batch.ROW_FILE}
 
 _POLICIES = {
     "still.py": "import numpy as np\n\ndef make(env):\n"
@@ -76,6 +76,8 @@ def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
                     "typo:Hi": "error", "snowman:\u2603": "error", "noimport:Hi": "error"}
   errors = {key: row["error"] for key, row in summary.items()}
   assert "row timeout" in errors["hangs:Hi"] and "SIGKILL" in errors["dies:Hi"]
+  hung = json.loads((out / "hangs" / "results.json").read_text())  # Gradescope's: no points
+  assert hung["score"] == 0 and hung["tests"] == [] and "row timeout" in hung["output"]
   assert "not a plain name" in errors["../escape:Hi"] and "repeats" in errors["good:again"]
   assert "unknown task" in errors["typo:Hi"] and "no glyph" in errors["snowman:\u2603"]
   assert "does not import" in errors["noimport:Hi"]

@@ -27,6 +27,7 @@ def test_the_built_in_run_passes_every_check():
   summary = checks_lib.summary(list(checks.values()))
   assert summary["passed"] and all({"measured", "limit", "unit", "passed"} <= set(c)
                                    for c in summary["checks"])
+  assert summary["score"] == summary["max_score"] == 10.0  # without a rubric: a point a check
   assert checks["time_limit_180s"].measured == pytest.approx(env.task.tip_record()["time"][-1])
 
 
@@ -43,6 +44,8 @@ def test_a_run_cut_off_by_its_time_limit_fails_finished_and_end_pose():
   assert not run.terminated
   assert not checks["finished"].passed and not checks["end_pose"].passed
   assert checks["start_pose"].passed
+  summary = checks_lib.summary(list(checks.values()))
+  assert summary["score"] == len(checks) - 2 and summary["max_score"] == len(checks)
 
 
 def test_a_policy_that_drags_the_pen_fails_pen_lifted_on_travel():
