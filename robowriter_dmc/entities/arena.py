@@ -1,4 +1,4 @@
-"""The room: floor, light and the named cameras."""
+"""The room: floor, the arm's mount, light and the named cameras."""
 
 from dm_control import composer
 import numpy as np
@@ -8,6 +8,10 @@ import numpy as np
 # at work from the reader's left (the start pose points the arm to the right).
 _TOP_DOWN = dict(pos=(0.0, 0.35, 1.15), target=(0.0, 0.35, 0.1), fovy=45)
 _OVERVIEW = dict(pos=(-1.1, -0.55, 0.95), target=(0.0, 0.3, 0.12), fovy=45)
+# The steel plate the arm's base is bolted to, on the floor: half its side and its height, m.
+# The base's model starts at z = 0, so its foot stands in the plate (as in a recess).
+_MOUNT_HALF_SIDE_M = 0.13
+_MOUNT_HEIGHT_M = 0.01
 
 
 def _xyaxes(pos, target, up=(0.0, 0.0, 1.0)):
@@ -21,7 +25,12 @@ def _xyaxes(pos, target, up=(0.0, 0.0, 1.0)):
 
 
 class WritingArena(composer.Arena):
-  """A floor, sky, lights and the cameras "top_down" and "overview"."""
+  """A floor, the arm's mount plate, sky, lights and the cameras "top_down" and "overview".
+
+  Neither floor nor mount collides in the physics (nothing in the scene
+  does, but a sprung nib); the fault watch collides the arm with them
+  (`solids`).
+  """
 
   def _build(self, name="robowriter"):
     super()._build(name=name)
@@ -38,8 +47,14 @@ class WritingArena(composer.Arena):
                           rgb1=(0.72, 0.74, 0.76), rgb2=(0.66, 0.68, 0.7), width=512, height=512)
     floor = root.asset.add("material", name="floor", texture=grid, texrepeat=(8, 8),
                            reflectance=0.05)
-    root.worldbody.add("geom", name="floor", type="plane", size=(3, 3, 0.1), material=floor,
-                       contype=0, conaffinity=0)
+    self._floor = root.worldbody.add("geom", name="floor", type="plane", size=(3, 3, 0.1),
+                                     material=floor, contype=0, conaffinity=0)
+    steel = root.asset.add("material", name="mount", rgba=(0.35, 0.36, 0.38, 1),
+                           specular=0.3)
+    self._mount = root.worldbody.add(
+        "geom", name="mount", type="box", material=steel, contype=0, conaffinity=0,
+        size=(_MOUNT_HALF_SIDE_M, _MOUNT_HALF_SIDE_M, _MOUNT_HEIGHT_M / 2),
+        pos=(0.0, 0.0, _MOUNT_HEIGHT_M / 2))
     root.worldbody.add("light", name="key", pos=(0.5, 1.0, 2.5), dir=(-0.2, -0.4, -1),
                        diffuse=(0.7, 0.7, 0.7), castshadow=True)
     root.worldbody.add("light", name="fill", pos=(-1.0, -0.5, 2.0), dir=(0.4, 0.3, -1),
@@ -47,3 +62,8 @@ class WritingArena(composer.Arena):
     for camera_name, view in (("top_down", _TOP_DOWN), ("overview", _OVERVIEW)):
       root.worldbody.add("camera", name=camera_name, pos=view["pos"],
                          xyaxes=_xyaxes(view["pos"], view["target"]), fovy=view["fovy"])
+
+  @property
+  def solids(self):
+    """{what, in words: [its MJCF geoms]} of the room's solid things: the floor and the mount."""
+    return {"the floor": [self._floor], "the mount": [self._mount]}

@@ -8,8 +8,9 @@ class SurfaceProp(composer.Entity):
   """A prop whose top face is the written surface; subclasses build its MJCF in `_build`.
 
   They set `_mjcf_root`, `_material_bounds` ((x_min, y_min, x_max, y_max),
-  metres), `_thickness_m` (metres under the written face) and `_body` (the
-  body that carries the surface: moving it moves the surface).
+  metres), `_body` (the body that carries the surface: moving it moves the
+  surface), and `_solids` ({what, in words: [the MJCF geoms that are its
+  solid material]}).
   """
 
   def attach_to(self, arena):
@@ -53,9 +54,9 @@ class SurfaceProp(composer.Entity):
     return self._material_bounds
 
   @property
-  def thickness_m(self):
-    """The material's thickness under the written face, metres."""
-    return self._thickness_m
+  def solids(self):
+    """{what, in words: [its MJCF geoms]}: the material the arm must not run into."""
+    return self._solids
 
   @property
   def mjcf_model(self):

@@ -39,4 +39,4 @@ class Table(surface_prop.SurfaceProp):
                             solimp=pen.CONTACT_SOLIMP, condim=pen.CONTACT_CONDIM)
     b = _DESK_BORDER_M
     self._material_bounds = (x_min - b, y_min - b, x_max + b, y_max + b)
-    self._thickness_m = 2 * (top.size[2] + paper.size[2])
+    self._solids = {"the desk": [top, paper]}

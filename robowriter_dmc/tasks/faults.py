@@ -1,4 +1,4 @@
-"""What would break a real arm: the pen driven through the surface, the arm into it or into itself.
+"""What would break a real arm: the pen driven through the surface, the arm into anything solid.
 
 The scene has no contacts (the controller holds the pen on the surface), so
 nothing in the physics stops a policy from pushing the arm through the desk.
@@ -7,15 +7,17 @@ nothing in the physics stops a policy from pushing the arm through the desk.
 
 - the pen tip deeper than `PEN_DEPTH_LIMIT_M` into the material (the desk's
   paper or the spherical cap), from the tip's signed distance, every step;
-- a link or the pen's barrel into the material: each capsule or cylinder
-  of the arm and pen is checked as its axis' end and middle points with its
-  radius, against the surface's signed distance, every few steps. Within
-  `_BASE_CLEARANCE_M` of the base axis the shoulder sweeps over the near
-  edge of the sheet (and under a bowl's rising rim) by construction, so the
-  material counts only beyond it;
-- the arm into itself: MuJoCo's collision detection on a copy of the model
-  in which the arm's and pen's geoms collide (links that touch by
-  construction, at the start and rest poses, excepted), every few steps;
+- a link or the pen's barrel into a solid thing of the cell (the desk, its
+  top and edges; the sphere's bowl or ball, rim included; the floor; the
+  arm's mount) or into another link: MuJoCo's collision detection, every few
+  steps, on a copy of the model in which the arm's and pen's geoms collide
+  with each other and with those solids (which collide with nothing in the
+  real physics). Pairs that touch by design are excepted: those that touch
+  at the start and rest poses (the shoulder on the base), and the solids
+  against the geoms that at most one joint moves (the base, its foot in its
+  mount; the shoulder's housings, turned by the pan alone: whatever solid
+  lies in their sweep, such as the bowl's near rim, lies there as the cell
+  is built);
 - the physics diverging: MuJoCo then warns of bad values and resets the
   state, time included; the clock going back is checked every step, and
   the warnings say which values were bad.
@@ -27,10 +29,8 @@ import mujoco
 import numpy as np
 
 PEN_DEPTH_LIMIT_M = 0.005
-# Links may graze the material by this much before it counts.
-_BODY_TOLERANCE_M = 0.001
-_SELF_TOLERANCE_M = 0.001
-_BASE_CLEARANCE_M = 0.25
+# Geoms may overlap by this much before it counts.
+_TOLERANCE_M = 0.001
 # Steps between the geometric checks (the tip's depth is checked every step).
 _CHECK_EVERY = 10
 # The bits of MuJoCo's int32 contact masks.
@@ -63,60 +63,62 @@ class FaultWatch:
   Args:
     physics: the environment's physics.
     arm_geoms: the MJCF geoms of the arm and the pen's body (not its nib).
-    surface: the task's `Surface`.
+    solids: {what, in words ("the floor"): [its MJCF geoms]} of the solid
+      things the arm must not run into.
     material_bounds: (x_min, y_min, x_max, y_max) of the material that has
       the surface (the desk top, the cap), metres.
-    thickness_m: the material's thickness under the surface, metres.
-    rest_poses: joint poses at which touching links are touching by design.
+    rest_poses: joint poses at which touching geoms are touching by design.
     qpos_index: the arm's joints in qpos.
   """
 
-  def __init__(self, physics, arm_geoms, surface, material_bounds, thickness_m, rest_poses,
-               qpos_index):
-    model = physics.model.ptr
-    self._surface = surface
+  def __init__(self, physics, arm_geoms, solids, material_bounds, rest_poses, qpos_index):
+    self._model = physics.model.ptr
     self._to_material = None
     self._bounds = material_bounds
-    self._thickness_m = thickness_m
-    self._geom_ids = np.asarray(physics.bind(arm_geoms).element_id)
-    self._names = [physics.model.id2name(int(i), "geom") for i in self._geom_ids]
-    # Each geom's radius, at its two ends and its centre (the points checked).
-    self._radius = np.tile(model.geom_size[self._geom_ids, 0], 3)
-    self._half_length = np.where(
-        np.isin(model.geom_type[self._geom_ids],
-                (mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_CYLINDER)),
-        model.geom_size[self._geom_ids, 1], 0.0)
-    self._reach = model.geom_size[self._geom_ids, 0] + self._half_length  # centre to farthest point
     self._qpos_index = qpos_index
-    # A copy of the model in which only the arm's and pen's geoms collide ...
-    self._collision_model = model.__copy__()
+    arm_ids = [int(i) for i in physics.bind(arm_geoms).element_id]
+    # Each solid's geoms share one mask bit (and name), each arm geom has its own.
+    self._solid_names = list(solids)
+    solid_ids = [[int(i) for i in physics.bind(geoms).element_id] for geoms in solids.values()]
+    self._solid_of = {g: k for k, ids in enumerate(solid_ids) for g in ids}
+    self._collision_model = self._model.__copy__()
     self._collision_data = mujoco.MjData(self._collision_model)
-    self._collide(np.ones(len(self._geom_ids), int), np.ones(len(self._geom_ids), int))
-    self._touching_by_design = set()
+    n_arm, everything = len(arm_ids), np.arange(len(arm_ids) + len(solid_ids))
+    # First every arm geom with every arm geom and solid (solids not with each other) ...
+    self._collide(arm_ids, solid_ids, np.ones_like(everything), np.ones(n_arm, int))
+    self._touching_by_design = set()  # of `_pair` keys
     for pose in rest_poses:
-      self._touching_by_design |= set(self._contacts(pose, tolerance_m=-np.inf))
-    # ... and, with a bit per geom, not the pairs that touch by design: then a
+      self._touching_by_design |= {self._pair(*geoms) for geoms, _ in self._contacts(pose, -np.inf)}
+    # A geom that at most one joint moves stays or turns in place (the base; the shoulder's, by
+    # the pan): a solid in its sweep lies there as the cell is built, whatever the arm does.
+    for geom in arm_ids:
+      if _joints_above(self._model, self._model.geom_bodyid[geom]) <= 1:
+        self._touching_by_design |= {(-1 - k, geom) for k in range(len(solid_ids))}
+    # ... and, with a bit for each, not the pairs that touch by design: then a
     # check mostly finds no contact at all, at a quarter of the cost.
-    if len(self._geom_ids) <= _MASK_BITS:
-      index = {int(g): k for k, g in enumerate(self._geom_ids)}
-      bits = 1 << np.arange(len(self._geom_ids))
-      affinity = np.full(len(self._geom_ids), int(bits.sum()))
-      for pair in self._touching_by_design:
-        a, b = index[pair[0]], index[pair[1]]
-        affinity[a] &= ~bits[b]
-        affinity[b] &= ~bits[a]
-      self._collide(bits, affinity)
+    if len(everything) <= _MASK_BITS:
+      bit_of = {g: k for k, g in enumerate(arm_ids)}
+      bit_of.update({-1 - k: n_arm + k for k in range(len(solid_ids))})
+      bits = 1 << everything
+      affinity = np.full(n_arm, int(bits.sum()))
+      for a, b in self._touching_by_design:  # b is an arm geom, a a solid's key or an arm geom
+        affinity[bit_of[b]] &= ~bits[bit_of[a]]
+        if a >= 0:
+          affinity[bit_of[a]] &= ~bits[bit_of[b]]
+      self._collide(arm_ids, solid_ids, bits, affinity)
     self.reset()
 
-  def move_surface(self, surface, to_material_frame=None):
-    """The surface has moved: `surface` is where it is now.
+  def prop_moved(self, to_material_frame=None):
+    """The prop with the surface has been placed anew: the collision copy takes its pose and shape.
 
     Args:
-      surface: the moved `Surface`.
       to_material_frame: function (N, 3) world points -> the same points in
         the frame the material bounds were given in; None for the world's.
     """
-    self._surface, self._to_material = surface, to_material_frame
+    self._to_material = to_material_frame
+    model, copy = self._model, self._collision_model
+    for field in ("body_pos", "body_quat", "mesh_vert", "geom_aabb", "geom_rbound"):
+      getattr(copy, field)[:] = getattr(model, field)
 
   def reset(self):
     self._steps = 0
@@ -145,58 +147,55 @@ class FaultWatch:
     self._steps += 1
     if self._steps % _CHECK_EVERY:
       return None
-    return self._body_fault(data, time_s) or self._self_collision(data, time_s)
+    return self._collision(data, time_s)
 
-  def _over_material(self, points, clearance_m=0.0):
+  def _over_material(self, points):
     if self._to_material is not None:
       points = self._to_material(points)
     x_min, y_min, x_max, y_max = self._bounds
     return ((points[:, 0] >= x_min) & (points[:, 0] <= x_max) &
-            (points[:, 1] >= y_min) & (points[:, 1] <= y_max) &
-            (np.hypot(points[:, 0], points[:, 1]) > clearance_m))
+            (points[:, 1] >= y_min) & (points[:, 1] <= y_max))
 
-  def _body_fault(self, data, time_s):
-    centre = data.geom_xpos[self._geom_ids]
-    # Mostly the arm is clear: no point of a geom is nearer the surface than its
-    # centre less its reach (a signed distance changes at most 1 m per m).
-    if (self._reach - self._surface.signed_distance(centre)).max() <= _BODY_TOLERANCE_M:
-      return None
-    axis = data.geom_xmat[self._geom_ids][:, 2::3]  # the geom frame's z axis (a column)
-    offsets = self._half_length[:, None] * axis
-    points = np.concatenate([centre - offsets, centre, centre + offsets])
-    radius = self._radius
-    depth = radius - self._surface.signed_distance(points)  # > 0: inside the material
-    inside = ((depth > _BODY_TOLERANCE_M) & (depth < self._thickness_m + 2 * radius) &
-              self._over_material(points, _BASE_CLEARANCE_M))
-    if not inside.any():
-      return None
-    worst = int(np.argmax(np.where(inside, depth, -np.inf)))
-    return Fault("arm_hit_surface", time_s,
-                 f"{self._names[worst % len(self._names)]} went {1e3 * depth[worst]:.1f} mm "
-                 "into the surface")
-
-  def _collide(self, contype, conaffinity):
-    """Sets the collision copy's geom masks: the watched geoms' to these, the rest's to none."""
+  def _collide(self, arm_ids, solid_ids, contype, arm_affinity):
+    """Sets the collision copy's masks: the arm's geoms', then each solid's geoms' (which seek
+    nothing themselves), to these bits; the rest's to none."""
     model = self._collision_model
     model.geom_contype[:] = model.geom_conaffinity[:] = 0
-    model.geom_contype[self._geom_ids], model.geom_conaffinity[self._geom_ids] = contype, conaffinity
+    model.geom_contype[arm_ids] = contype[:len(arm_ids)]
+    model.geom_conaffinity[arm_ids] = arm_affinity
+    for ids, kind in zip(solid_ids, contype[len(arm_ids):]):
+      model.geom_contype[ids] = kind
     # The broad phase filters bodies by these, which the compiler derived from the geoms'.
     model.body_contype[:] = model.body_conaffinity[:] = 0
-    for geom, kind, affinity in zip(self._geom_ids, contype, conaffinity):
+    for geom in np.flatnonzero(model.geom_contype):
       body = model.geom_bodyid[geom]
-      model.body_contype[body] |= kind
-      model.body_conaffinity[body] |= affinity
+      model.body_contype[body] |= model.geom_contype[geom]
+      model.body_conaffinity[body] |= model.geom_conaffinity[geom]
 
-  def _self_collision(self, data, time_s):
-    hits = [pair for pair in self._contacts(data.qpos[self._qpos_index], _SELF_TOLERANCE_M)
-            if pair not in self._touching_by_design]
+  def _pair(self, a, b):
+    """The key of a touching pair of geoms: sorted, a solid's geom as the solid (-1 - its index)."""
+    a, b = (-1 - self._solid_of[g] if g in self._solid_of else g for g in (a, b))
+    return (a, b) if a < b else (b, a)
+
+  def _collision(self, data, time_s):
+    """A Fault for the deepest contact not by design: into a solid first, else between links."""
+    hits = []  # (into a solid, depth in m, the pair's key, the geoms)
+    for geoms, depth_m in self._contacts(data.qpos[self._qpos_index], _TOLERANCE_M):
+      key = self._pair(*geoms)
+      if key not in self._touching_by_design:
+        hits.append((key[0] < 0, depth_m, key, geoms))
     if not hits:
       return None
-    names = [self._collision_model.geom(i).name for i in hits[0]]
+    into_solid, depth_m, (a, b), geoms = max(hits)
+    if into_solid:
+      return Fault("arm_hit_surface", time_s, f"{self._collision_model.geom(b).name} hit "
+                   f"{self._solid_names[-1 - a]} ({1e3 * depth_m:.1f} mm in)")
+    names = [self._collision_model.geom(g).name for g in geoms]
     return Fault("self_collision", time_s, f"{names[0]} hit {names[1]}")
 
   def _contacts(self, joint_pos, tolerance_m):
-    """Sorted geom-id pairs that overlap by more than `tolerance_m` at `joint_pos`."""
+    """[((geom, geom) sorted ids, depth in m)] of the geoms overlapping by more than
+    `tolerance_m` at `joint_pos`."""
     data = self._collision_data
     data.qpos[self._qpos_index] = joint_pos
     mujoco.mj_kinematics(self._collision_model, data)
@@ -204,5 +203,15 @@ class FaultWatch:
     if not data.ncon:
       return []
     contacts = data.contact
-    overlapping = contacts.geom[contacts.dist < -tolerance_m]
-    return [tuple(pair) for pair in np.sort(overlapping, axis=1).tolist()]
+    overlapping = contacts.dist < -tolerance_m
+    pairs = np.sort(contacts.geom[overlapping], axis=1).tolist()
+    return [(tuple(pair), -dist) for pair, dist in zip(pairs, contacts.dist[overlapping].tolist())]
+
+
+def _joints_above(model, body):
+  """How many joints lie between `body` and the world (its own included)."""
+  count = 0
+  while body:
+    count += int(model.body_jntnum[body])
+    body = model.body_parentid[body]
+  return count

@@ -44,7 +44,7 @@ class SurfacePlacement:
       self._set_offset(offset_lib.SurfaceOffset.draw(random_state, self.jitter_bounds))
     prop.place(physics, self.offset, self._pivot)
     self.surface = self.offset.moved(self._planned, self._pivot)
-    watch.move_surface(self.surface, self.to_sheet_frame if self.offset.yaw_rad else None)
+    watch.prop_moved(self.to_sheet_frame if self.offset.yaw_rad else None)
 
   def to_sheet_frame(self, points):
     """World points in the surface's own frame: where they are on the material."""

@@ -305,8 +305,8 @@ class WritingTask(readouts.Readouts, composer.Task):
     pen_body = self._pen.body_geoms
     arm = self._arm.mjcf_model.find_all("geom", exclude_attachments=True)
     self._watch = faults_lib.FaultWatch(
-        physics, [*arm, *pen_body], self._surface,
-        self._prop.material_bounds, self._prop.thickness_m, (ur5e.START_POSE, ik_lib.REST_POSE),
+        physics, [*arm, *pen_body], {**self._arena.solids, **self._prop.solids},
+        self._prop.material_bounds, (ur5e.START_POSE, ik_lib.REST_POSE),
         self._kinematics.qpos_index)
     self._tip_site_id = int(physics.bind(self._pen.nib_tip_site).element_id)
     self._tool.bind(physics)

@@ -4,7 +4,10 @@ Brush and contact keep every requirement (start and end pose, the area, the
 lift on travel, the plane_name time, joint speed, tracking) and, with
 contact, the force. With the surface jittered (the sphere's radius too),
 force feedback finds its height on both surfaces; on the plane the camera
-finds the sheet too, and everything holds again.
+finds the sheet too, and everything holds again. No mode faults: those
+checks include `finished` (no fault), and the external mode under
+`policies.builtin`, a fixed surface offset and the convex ball in contact
+finish without one too (the vertical and normal pens: tests/tasks/test_writing.py).
 """
 
 import functools
@@ -12,6 +15,7 @@ import functools
 import pytest
 
 import robowriter_dmc
+from robowriter_dmc import policies
 from robowriter_dmc import runner
 from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
@@ -21,7 +25,14 @@ _MODES = {
     "brush": dict(pen="brush"),
     "contact": dict(contact=True),
     "jitter_contact": dict(contact=True, surface_jitter=True, random=11),
+    "external": dict(controller="external"),
+    # Raised 4 mm (the pen digs as deep, within the 5 mm allowed), toward the base and turned.
+    "offset": dict(surface_offset=(0.02, -0.02, 0.004, -0.09)),
+    "convex_jitter_contact": dict(convex=True, contact=True, surface_jitter=True, random=11),
 }
+# A sphere's: toward the base and flatter (a larger radius), without a yaw (the bowl's far side
+# then rises 3.5 mm into the planned strokes).
+_SPHERE_OFFSET = (0.0, -0.02, 0.0, 0.0, 0.02)
 
 
 @functools.lru_cache(maxsize=None)
@@ -31,8 +42,10 @@ def _finished(task_name, mode):
     kwargs["text"] = _TEXT[task_name]
   if mode == "jitter_contact" and task_name.startswith("plane"):
     kwargs["locate"] = "camera"
+  if mode == "offset" and task_name.startswith("sphere"):
+    kwargs["surface_offset"] = _SPHERE_OFFSET
   env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
-  runner.run_episode(env)
+  runner.run_episode(env, policies.builtin(env) if mode == "external" else None)
   return env
 
 
@@ -67,3 +80,13 @@ def test_a_jittered_surface_is_found_and_written_on(task_name):
   # Once the surface is found (the first stroke's seek aside), the force stays in its band.
   assert 0.7 <= figures["steady_pen_force_min_n"] and figures["steady_pen_force_max_n"] <= 1.3, (
       figures["steady_pen_force_min_n"], figures["steady_pen_force_max_n"])
+
+
+@pytest.mark.parametrize("task_name, mode", [
+    *((name, mode) for name in robowriter_dmc.ALL_TASKS for mode in ("external", "offset")),
+    ("sphere_name", "convex_jitter_contact"), ("sphere_text", "convex_jitter_contact")])
+def test_no_mode_faults(task_name, mode):
+  env = _finished(task_name, mode)
+  finished = {c.name: c for c in checks.check_episode(env.task, task_name)}["finished"]
+  assert env.task.fault is None and finished.passed, env.task.fault
+  assert any(env.task.surface_offset.as_tuple()) != (mode == "external")  # moved, or not

@@ -20,8 +20,8 @@ class _Prop:
 
 
 class _Watch:
-  def move_surface(self, surface, to_material_frame=None):
-    del surface, to_material_frame
+  def prop_moved(self, to_material_frame=None):
+    del to_material_frame
 
 
 def _placed(offset):

@@ -46,6 +46,7 @@ def test_the_episode_ends_back_at_the_start_pose_and_still(finished):
   record = env.task.tip_record()
   np.testing.assert_allclose(record["joint_pos"][0], ur5e.START_POSE, atol=1e-3)
   assert timestep.last() and timestep.discount == 0.0  # terminated, not timed out
+  assert env.task.fault is None, env.task.fault
   np.testing.assert_allclose(record["joint_pos"][-1], ur5e.START_POSE, atol=2e-3)
   assert np.abs(record["joint_vel"][-1]).max() < 5e-3
   assert record["time"][-1] < 0.8 * _TIME_LIMIT_S
