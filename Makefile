@@ -28,8 +28,10 @@ $(STAMP): environment.txt pyproject.toml
 demo: setup
 	$(BIN)/robowriter run sphere_text --out out
 
+# Two workers (CI's two cores), a test file or notebook to each at a time: a file's tests share
+# its fixtures and displays, and a notebook's cells run in order.
 test: setup
-	$(BIN)/python -m pytest tests notebooks --nbval-lax -p no:cacheprovider
+	$(BIN)/python -m pytest -n 2 --dist loadfile tests notebooks --nbval-lax -p no:cacheprovider
 
 # The notebooks as students get them: solutions and outputs cleared (nbgrader's ClearSolutions).
 student-notebooks: setup

@@ -15,15 +15,18 @@ import signal
 import sys
 
 from robowriter_dmc import glyphs
-from robowriter_dmc import policies
+from robowriter_dmc import runner
 from robowriter_dmc import suite
 from robowriter_dmc import viewer
 from robowriter_dmc.glyphs import hanzi
 from robowriter_dmc.grading import batch as batch_lib
 from robowriter_dmc.grading import bundle
 from robowriter_dmc.grading import gallery
+from robowriter_dmc.grading import policy_process
 from robowriter_dmc.grading import roster as roster_lib
 from robowriter_dmc.grading import rubric as rubric_lib
+from robowriter_dmc.grading import sandbox as sandbox_lib
+from robowriter_dmc.tasks import options
 
 _RUBRIC_HELP = ("the course's rubric: each check's limit and points, checks left out not judged "
                 "(TOML; docs/grading.md)")
@@ -60,6 +63,16 @@ def _parse(argv):
                    help="drive the arm with a policy (the external mode): FUNCTION(env) returns "
                         "timestep -> joint velocities; MODULE is importable or a .py file "
                         "(e.g. robowriter_dmc.policies:builtin)")
+  run.add_argument("--sandbox", choices=sandbox_lib.SANDBOXES,
+                   help="where --policy runs: strict (bubblewrap: no network, no files but its "
+                        "own; the default where it starts), process (a process of its own with "
+                        "limits; the default elsewhere) or none (imported here: your own quick "
+                        "runs only)")
+  run.add_argument("--limits", metavar="NAME=VALUE,...",
+                   help="the policy's limits, e.g. step_timeout_s=1,address_space_bytes=1e9 "
+                        f"(defaults: {sandbox_lib.Limits().to_text()})")
+  run.add_argument("--seed", type=int, default=0,
+                   help="the environment's random seed (default 0): the same seed, the same run")
   run.add_argument("--out", default="out", help="folder for the results (default: out)")
   run.add_argument("--cameras", default="top_down,overview",
                    help="comma-separated cameras to take pictures with (default: top_down,overview)")
@@ -84,6 +97,14 @@ def _parse(argv):
   batch.add_argument("--no-video", action="store_true", help="no videos (faster)")
   batch.add_argument("--dask", metavar="ADDRESS",
                      help="run the rows on this Dask scheduler (e.g. tcp://10.0.0.5:8786)")
+  batch.add_argument("--sandbox", choices=sandbox_lib.SANDBOXES,
+                     help="where the rows' policies run (as run's --sandbox); none only with "
+                          "--trust-policies")
+  batch.add_argument("--limits", metavar="NAME=VALUE,...",
+                     help="each row's policy's limits (as run's --limits)")
+  batch.add_argument("--trust-policies", action="store_true",
+                     help="allow --sandbox none: the policies are imported into the grading "
+                          "processes and can change their own grades")
   batch.add_argument("--quiet", action="store_true", help="no progress bar")
   batch.add_argument("--rubric", metavar="RUBRIC.toml", help=_RUBRIC_HELP)
   view = commands.add_parser("view", help="watch a task being written, live, in a window")
@@ -158,8 +179,14 @@ def _batch(args):
   try:
     rubric = rubric_lib.read(args.rubric) if args.rubric else None
     rows = roster_lib.read(args.roster)
+    choice = sandbox_lib.choose(args.sandbox)
+    limits = sandbox_lib.Limits.parse(args.limits)
+    if choice.warning and any(row.policy for row in rows):
+      print(f"robowriter: warning: {choice.warning}", file=sys.stderr)
     results = batch_lib.run(rows, args.out, jobs=args.jobs, row_timeout_s=args.row_timeout,
                             video=not args.no_video, dask_address=args.dask, quiet=args.quiet,
+                            sandbox=choice.mode, trust_policies=args.trust_policies,
+                            limits=limits,
                             rubric=rubric)
   except ValueError as error:
     print(f"robowriter: {error}", file=sys.stderr)
@@ -180,18 +207,31 @@ def _run(args):
     if not (args.fps > 0 and args.speed > 0):
       raise ValueError(f"--fps and --speed must be positive, got {args.fps} and {args.speed}")
     rubric = rubric_lib.read(args.rubric) if args.rubric else None
-    make_policy = policies.load_policy(args.policy) if args.policy else None
-    env = suite.load(args.task, task_kwargs=_task_kwargs(args))
+    sandbox = source = None
+    if args.policy:
+      source = policy_process.PolicySource.read(args.policy)
+      choice = sandbox_lib.choose(args.sandbox)
+      if choice.warning:
+        print(f"robowriter: warning: {choice.warning}", file=sys.stderr)
+      sandbox = choice.mode
+    limits = sandbox_lib.Limits.parse(args.limits)
+    seed = options.seed(args.seed)
+    env = suite.load(args.task, task_kwargs=dict(_task_kwargs(args), random=seed))
     bundle.check_cameras(env, cameras)
-    policy = make_policy(env) if make_policy else None
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2
-  result = bundle.write(env, args.task, args.out, policy,
-                        report_extra=dict(task_kwargs=_task_kwargs(args), policy=args.policy),
-                        cameras=cameras, image_size=image_size, video=args.video,
-                        video_size=video_size, fps=args.fps, speed=args.speed,
-                        progress=not args.quiet, rubric=rubric)
+  try:
+    result = bundle.write(env, args.task, args.out, source,
+                          report_extra=dict(task_kwargs=_task_kwargs(args), policy=args.policy),
+                          task_kwargs=_task_kwargs(args), seed=seed, sandbox=sandbox,
+                          limits=limits,
+                          cameras=cameras, image_size=image_size, video=args.video,
+                          video_size=video_size, fps=args.fps, speed=args.speed,
+                          progress=not args.quiet, rubric=rubric)
+  except runner.PolicyFault as fault:  # before the episode: no files are written
+    print(f"robowriter: the policy did not start: {fault}", file=sys.stderr)
+    return 2
   report, run = result.report, result.run
   print(f"{args.task}: wrote {', '.join(result.files)}")
   print(f"  simulated {report['simulated_time_s']:.1f} s in {run.wall_s:.1f} s wall; pen down: "
@@ -204,8 +244,8 @@ def _run(args):
           file=sys.stderr)
   failed = [c for c in report["checks"] if not c["passed"]]
   for check in failed:
-    measured = ("" if check["limit"] is None else
-                f": measured {check['measured']:.4g} {check['unit']}, limit {check['limit']:g}")
+    measured = ("" if check["limit"] is None else ": not measured" if check["measured"] is None
+                else f": measured {check['measured']:.4g} {check['unit']}, limit {check['limit']:g}")
     print(f"robowriter: FAILED {check['name']} ({check['description']}){measured}",
           file=sys.stderr)
   print(f"  {len(report['checks']) - len(failed)}/{len(report['checks'])} checks passed, "

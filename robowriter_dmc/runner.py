@@ -19,6 +19,7 @@ import numpy as np
 import tqdm
 
 from robowriter_dmc.tasks import actions
+from robowriter_dmc.tasks import faults
 
 # How often (steps) to update the progress bar.
 _PROGRESS_EVERY = 500
@@ -71,7 +72,10 @@ def run_episode(env, policy=None, progress=False, every_step=None, stride=1):
   Args:
     env: an environment from `robowriter_dmc.load`.
     policy: a function `timestep -> action` (for the external mode, e.g.
-      `policies.builtin(env)`), or None for zero actions, fast.
+      `policies.builtin(env)`); or an object whose `action_for(physics)`
+      gives each step's action from the physics (a policy in a process of
+      its own, `grading.policy_process`, which reads no observations here:
+      the loop is then the fast one); or None for zero actions, fast.
     progress: show a progress bar.
     every_step: optional function called with the environment after the
       reset and then every `stride` control steps (to take video frames).
@@ -84,11 +88,39 @@ def run_episode(env, policy=None, progress=False, every_step=None, stride=1):
   total = int(np.ceil(env.task.plan.duration_s / env.control_timestep()))
   with tqdm.tqdm(total=total, unit="step", disable=not progress, leave=False,
                  mininterval=1.0) as bar:
-    loop = _fast_loop if policy is None else _policy_loop
+    loop = _fast_loop if policy is None or hasattr(policy, "action_for") else _policy_loop
     steps, terminated, wall = loop(env, policy, bar, every_step, stride)
   fault = env.task.fault
   return Run(steps=steps, simulated_s=float(env.physics.time()), wall_s=wall,
              terminated=terminated, fault=None if fault is None else str(fault))
+
+
+def step_without_observing(env, action):
+  """One control step of `env` as `_fast_loop` takes it: the task's hooks and the physics only.
+
+  The policy process steps its mirror of the graded environment so.
+  """
+  task, physics, random_state = env.task, env.physics, env.random_state
+  step = _stepper(physics)
+  task.before_step(physics, action, random_state)
+  for _ in range(int(round(env.control_timestep() / physics.timestep()))):
+    task.before_substep(physics, action, random_state)
+    step()
+    task.after_substep(physics, random_state)
+  task.after_step(physics, random_state)
+
+
+class PolicyFault(Exception):
+  """Raised by a policy to end its episode with a fault (see `faults.POLICY_FAULT_KINDS`).
+
+  Attributes:
+    kind: the fault's kind.
+    detail: what happened, in words.
+  """
+
+  def __init__(self, kind, detail):
+    super().__init__(f"{kind}: {detail}")
+    self.kind, self.detail = kind, detail
 
 
 def _policy_loop(env, policy, bar, every_step, stride):
@@ -98,7 +130,12 @@ def _policy_loop(env, policy, bar, every_step, stride):
   steps = 0
   started = time.perf_counter()
   while not timestep.last():
-    timestep = env.step(policy(timestep))
+    try:
+      action = policy(timestep)
+    except PolicyFault as fault:
+      env.task.end_episode(faults.Fault(fault.kind, float(env.physics.time()), fault.detail))
+      break
+    timestep = env.step(action)
     steps += 1
     if every_step and steps % stride == 0:
       every_step(env)
@@ -109,7 +146,7 @@ def _policy_loop(env, policy, bar, every_step, stride):
 
 
 def _fast_loop(env, policy, bar, every_step, stride):
-  del policy  # zero actions
+  action_for = getattr(policy, "action_for", None)  # else zero actions
   env.reset()
   task, physics = env.task, env.physics
   random_state = env.random_state
@@ -124,6 +161,13 @@ def _fast_loop(env, policy, bar, every_step, stride):
     every_step(env)
   started = time.perf_counter()
   while True:
+    if action_for is not None:
+      try:
+        action = action_for(physics)
+      except PolicyFault as fault:
+        task.end_episode(faults.Fault(fault.kind, float(data.time), fault.detail))
+        terminated = True
+        break
     task.before_step(physics, action, random_state)
     for _ in range(substeps):
       task.before_substep(physics, action, random_state)

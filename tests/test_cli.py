@@ -105,7 +105,8 @@ def test_a_policy_that_does_not_import_is_a_message_and_no_files(tmp_path, capsy
   broken.write_text("import numpy as np\nthis is not python\n")
   out = tmp_path / "out"
   assert cli.main(["run", "plane_text", "--out", str(out), "--policy", f"{broken}:make"]) == 2
-  assert "does not import" in capsys.readouterr().err
+  err = capsys.readouterr().err
+  assert "the policy did not start: policy_error" in err and "NameError" in err
   assert not out.exists()
 
 

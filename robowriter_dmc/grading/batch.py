@@ -32,6 +32,7 @@ import tqdm
 from robowriter_dmc.grading import export
 from robowriter_dmc.grading import gallery
 from robowriter_dmc.grading import gradescope
+from robowriter_dmc.grading import sandbox as sandbox_lib
 from robowriter_dmc.grading import summary as summary_lib
 
 DEFAULT_ROW_TIMEOUT_S = 600.0
@@ -40,7 +41,8 @@ _PARTIAL = ".partial-"
 
 
 def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=True,
-        dask_address=None, quiet=False, rubric=None):
+        dask_address=None, quiet=False, sandbox="strict", trust_policies=False, limits=None,
+        rubric=None):
   """Runs the rows and writes DIR/ID bundles, DIR/summary.csv and DIR/index.html.
 
   Args:
@@ -51,12 +53,27 @@ def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=Tru
     video: write each run's video (the gallery links it).
     dask_address: a Dask scheduler's address, to run the rows there.
     quiet: no progress bar (there is none when stderr is not a terminal).
+    sandbox: where the rows' policies run, "strict" or "process" (see
+      `sandbox`); "none" imports each into its row's grading process, and
+      takes `trust_policies`.
+    trust_policies: allow `sandbox="none"`.
+    limits: the rows' policies' `sandbox.Limits`; None for the defaults.
     rubric: a `rubric.Rubric` every row's run is graded by, or None for the
       brief's limits.
 
   Returns:
     The result dict of every row, in roster order (see `summary`).
+
+  Raises:
+    ValueError: bad arguments, before any row runs.
   """
+  if sandbox not in sandbox_lib.SANDBOXES:
+    raise ValueError(f"the sandbox must be one of {', '.join(sandbox_lib.SANDBOXES)}, got "
+                     f"{sandbox!r}")
+  if sandbox == "none" and not trust_policies:
+    raise ValueError("--sandbox none imports every student's policy into the process that "
+                     "grades it, where it can change its own grade: pass --trust-policies "
+                     "if you trust them all, or use --sandbox strict or process")
   if not (isinstance(jobs, int) and jobs >= 1):
     raise ValueError(f"jobs must be a whole number >= 1, got {jobs!r}")
   if not row_timeout_s > 0:
@@ -80,7 +97,8 @@ def run(rows, out_dir, *, jobs=1, row_timeout_s=DEFAULT_ROW_TIMEOUT_S, video=Tru
 
   publish()
   try:
-    for row, outcome in runner.run(to_run, out_dir, row_timeout_s, video):
+    confinement = (sandbox, limits or sandbox_lib.Limits())
+    for row, outcome in runner.run(to_run, out_dir, row_timeout_s, video, confinement):
       results[row.line] = _publish_row(row, outcome, out_dir)
       progress.update()
       publish()
@@ -145,7 +163,8 @@ def _publish_row(row, outcome, out_dir):
   return result
 
 
-def run_row(row, work_dir, row_timeout_s, video, render_threads=None):
+def run_row(row, work_dir, row_timeout_s, video, render_threads=None,
+            confinement=("strict", sandbox_lib.Limits())):
   """Runs one row's `robowriter run` into `work_dir` in a process of its own.
 
   Args:
@@ -155,13 +174,17 @@ def run_row(row, work_dir, row_timeout_s, video, render_threads=None):
     video: write the run's video.
     render_threads: threads for Mesa's CPU renderer (LP_NUM_THREADS), unless
       the environment sets them; None leaves Mesa's default (every core).
+    confinement: (sandbox, limits): where the row's policy runs (one of
+      `sandbox.SANDBOXES`), and its `sandbox.Limits`.
 
   Returns:
     A dict: `work_dir`; `report` (the run's report dict) if the run
     finished, else None; `error` (a one-line reason, or None); `wall_s`.
   """
   command = [sys.executable, "-m", "robowriter_dmc.cli", "run", row.task, "--out", work_dir,
-             "--quiet", *row.run_arguments(), *(["--video"] if video else [])]
+             "--quiet", *row.run_arguments(), *(["--video"] if video else []),
+             *(["--sandbox", confinement[0], "--limits", confinement[1].to_text()]
+               if row.policy else [])]
   environment = dict(os.environ)
   environment.setdefault("MUJOCO_GL", "egl")
   environment.setdefault("PYOPENGL_PLATFORM", environment["MUJOCO_GL"])
@@ -233,10 +256,10 @@ class _LocalRows:
     # Rows at once share the cores: each renders on its share of them.
     self._render_threads = max(1, (os.cpu_count() or 1) // jobs) if jobs > 1 else None
 
-  def run(self, rows, out_dir, row_timeout_s, video):
+  def run(self, rows, out_dir, row_timeout_s, video, confinement):
     def run_here(row):
       work_dir = tempfile.mkdtemp(prefix=f"{_PARTIAL}{row.id}-", dir=out_dir)
-      return run_row(row, work_dir, row_timeout_s, video, self._render_threads)
+      return run_row(row, work_dir, row_timeout_s, video, self._render_threads, confinement)
 
     futures = {self._pool.submit(run_here, row): row for row in rows}
     for future in concurrent.futures.as_completed(futures):
@@ -248,10 +271,10 @@ class _LocalRows:
       _kill_tree(process)
 
 
-def run_row_remotely(row, row_timeout_s, video):
+def run_row_remotely(row, row_timeout_s, video, confinement):
   """`run_row` on a Dask worker: runs into the worker's temporary folder, returns the files."""
   with tempfile.TemporaryDirectory(prefix="robowriter-row-") as work_dir:
-    outcome = run_row(row, work_dir, row_timeout_s, video)
+    outcome = run_row(row, work_dir, row_timeout_s, video, confinement=confinement)
     files = {}
     for name in os.listdir(work_dir):
       with open(os.path.join(work_dir, name), "rb") as f:
@@ -274,8 +297,9 @@ class _DaskRows:
     except (OSError, TimeoutError, ValueError) as error:
       raise ValueError(f"cannot reach the Dask scheduler at {address!r}: {error}") from error
 
-  def run(self, rows, out_dir, row_timeout_s, video):
-    futures = {self._client.submit(run_row_remotely, row, row_timeout_s, video, pure=False,
+  def run(self, rows, out_dir, row_timeout_s, video, confinement):
+    futures = {self._client.submit(run_row_remotely, row, row_timeout_s, video, confinement,
+                                   pure=False,
                                    key=f"robowriter-row-{row.line}-{row.id}"): row
                for row in rows}
     for future in self._distributed.as_completed(futures):

@@ -185,10 +185,12 @@ def check_episode(task, task_name=None, terminated=None, rubric=None, evaluated=
   Returns:
     A list of `Check`s in `REQUIREMENTS`' order: the rubric's that apply to the episode.
   """
-  measured = figures(task, task_name, terminated, evaluated)
   criteria = BRIEF if rubric is None else rubric.criteria
   words = dict(setpoint_n=task.pen_force_setpoint_n,
-               fault_note=f" (fault: {task.fault})" if task.fault else "")
+               fault_note=f" (fault: {str(task.fault).splitlines()[0]})" if task.fault else "")
+  if not len(task.tip_record()["time"]) and task.fault is not None:
+    return _failed_before_a_step(task, task_name, criteria, words)
+  measured = figures(task, task_name, terminated, evaluated)
   checks = []
   for requirement in REQUIREMENTS:
     value = measured[requirement.figure]
@@ -203,6 +205,19 @@ def check_episode(task, task_name=None, terminated=None, rubric=None, evaluated=
     points = float(criterion.points)
     checks.append(Check(requirement.name, requirement.description.format(**words), value, limit,
                         requirement.unit, passed, points if passed else 0.0, points))
+  return checks
+
+
+def _failed_before_a_step(task, task_name, criteria, words):
+  """Every check failed, nothing measured: the episode ended at its start (a policy's fault)."""
+  applies = dict(time_limit_180s=task_name == "plane_name",
+                 pen_force=task.pen_force_setpoint_n is not None)
+  checks = []
+  for requirement in REQUIREMENTS:
+    if requirement.name in criteria and applies.get(requirement.name, True):
+      points = float(criteria[requirement.name].points)
+      checks.append(Check(requirement.name, requirement.description.format(**words), None,
+                          criteria[requirement.name].limit, requirement.unit, False, 0.0, points))
   return checks
 
 

@@ -89,6 +89,13 @@ def save_json(data, path):
       f.write("\n")
 
 
+def save_text(text, path):
+  """Writes `text` as UTF-8."""
+  with atomic_path(path) as temporary:
+    with open(temporary, "w", encoding="utf-8") as f:
+      f.write(text)
+
+
 def plot_paper(task, path, title=None, bounds=None):
   """Draws the ink seen from above, at its widths, over the planned strokes and the area, to `path`.
 

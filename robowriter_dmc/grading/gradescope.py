@@ -50,6 +50,8 @@ def save(data, out_dir):
 def _words(check):
   """What the check asked and what was measured, in one line."""
   requirement = checks_lib.REQUIREMENT_BY_NAME[check.name]
+  if check.measured is None:
+    return f"{check.description}: not measured (the episode ended before its first step)"
   if check.limit is None:
     return f"{check.description}: {'yes' if check.measured else 'no'}"
   return (f"{check.description}: measured {check.measured:.4g} {check.unit}, "

@@ -17,6 +17,7 @@ table { border-collapse: collapse; margin: 1em 0; } td, th { padding: 0.3em 0.8e
 tr:nth-child(even) { background: #f4f4f4; } th { border-bottom: 1px solid #999; }
 img, video { max-width: 100%; border: 1px solid #ddd; } figure { margin: 0; }
 .pictures { display: grid; grid-template-columns: 1fr 1fr; gap: 1em; }
+pre { background: #f6f0f0; padding: 0.6em; overflow-x: auto; } .provenance { color: #666; }
 """
 
 
@@ -47,8 +48,9 @@ def render(task_name, report, files):
     limit = "" if check["limit"] is None else f"{_number(check['limit'])} {check['unit']}"
     rows.append(f"<tr class='{mark}'><td>{html.escape(check['name'])}</td>"
                 f"<td>{html.escape(check['description'])}</td>"
-                f"<td>{_number(check['measured'])} {html.escape(check['unit'])}</td>"
-                f"<td>{html.escape(limit)}</td><td>{'pass' if check['passed'] else 'FAIL'}</td></tr>")
+                + ("<td>not measured</td>" if check["measured"] is None else
+                   f"<td>{_number(check['measured'])} {html.escape(check['unit'])}</td>")
+                + f"<td>{html.escape(limit)}</td><td>{'pass' if check['passed'] else 'FAIL'}</td></tr>")
   media = []
   if "video" in files:
     media.append(f"<video controls muted src='{html.escape(files['video'])}'></video>")
@@ -58,10 +60,15 @@ def render(task_name, report, files):
                    f"<figcaption>{caption}</figcaption></figure>")
   joints = (f"<h2>Joint curves</h2><img src='{html.escape(files['joints'])}' "
             "alt='joint angles, speeds and accelerations'>" if "joints" in files else "")
-  downloads = " · ".join(f"<a href='{html.escape(files[role])}'>{role}</a>"
-                         for role in ("report", "trajectory") if role in files)
-  fault = (f"<p class='fail'>The episode ended early: {html.escape(report['fault'])}</p>"
-           if report.get("fault") else "")
+  downloads = " · ".join(f"<a href='{html.escape(files[role])}'>{caption}</a>"
+                         for role, caption in (("report", "report"), ("trajectory", "trajectory"),
+                                               ("policy_output", "what the policy printed"))
+                         if role in files)
+  fault = ""
+  if report.get("fault"):  # a policy's fault carries its traceback: the first line, then it
+    first, _, rest = report["fault"].partition("\n")
+    fault = (f"<p class='fail'>The episode ended early: {html.escape(first)}</p>"
+             + (f"<pre>{html.escape(rest)}</pre>" if rest else ""))
   return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>{html.escape(task_name)}: {'passed' if passed else 'failed'}</title>
@@ -78,8 +85,23 @@ def render(task_name, report, files):
 {''.join(rows)}</table>
 {joints}
 <p>{downloads}</p>
+{_provenance(report.get("provenance"))}
 </body></html>
 """
+
+
+def _provenance(record):
+  """One line: what graded the run, and how its policy was confined."""
+  if not record:
+    return ""
+  parts = [f"graded by robowriter_dmc {record['package_version']}"
+           + (f" at {record['git_commit'][:12]}" if record.get("git_commit") else ""),
+           f"seed {record['seed']}"]
+  if record.get("sandbox"):
+    parts.append(f"the policy ran in the {record['sandbox']} sandbox")
+  if record.get("policy_sha256"):
+    parts.append(f"its file's SHA-256 {record['policy_sha256'][:16]}…")
+  return f"<p class='provenance'>{html.escape(' · '.join(parts))}</p>"
 
 
 def write(path, task_name, report, files):

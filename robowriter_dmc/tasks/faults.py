@@ -38,6 +38,9 @@ _MASK_BITS = 31
 _DIVERGENCE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
                         mujoco.mjtWarning.mjWARN_BADQPOS)
 FAULT_KINDS = ("pen_through_surface", "arm_hit_surface", "self_collision", "physics_diverged")
+# A policy in a process of its own (the grader's boundary) ends the episode with one of these:
+# it raised, gave no answer in time, answered with something not an action, or its process died.
+POLICY_FAULT_KINDS = ("policy_error", "policy_timeout", "bad_action", "policy_exited")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -271,6 +271,14 @@ class WritingTask(readouts.Readouts, composer.Task):
   def should_terminate_episode(self, physics):
     return self._done
 
+  def end_episode(self, fault):
+    """Ends the episode now with `fault` (a `faults.Fault`), found outside the task.
+
+    The grader does so when a policy fails (`faults.POLICY_FAULT_KINDS`): the
+    record stops where the fault was found, and the report says why.
+    """
+    self._fault, self._done = fault, True
+
   def get_discount(self, physics):
     return 0.0 if self._done else 1.0
 

@@ -23,8 +23,9 @@ _BUNDLE = {"plane_text.png", "plane_text_overview.png", "plane_text_paper.png",
 _POLICIES = {
     "still.py": "import numpy as np\n\ndef make(env):\n"
                 "  return lambda timestep: np.zeros(env.action_spec().shape)\n",
-    "hang.py": "import time\n\ndef make(env):\n  def policy(timestep):\n"
-               "    time.sleep(3600)\n  return policy\n",
+    "hang.py": "import time\n\ndef make(env):\n  time.sleep(3600)\n",
+    "stall.py": "import time\n\ndef make(env):\n  def policy(timestep):\n"
+                "    time.sleep(3600)\n  return policy\n",
     "die.py": "import os, signal\n\ndef make(env):\n  os.kill(os.getpid(), signal.SIGKILL)\n",
 }
 
@@ -58,6 +59,7 @@ def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
       "good,plane_text,Hi,",
       "still,plane_text,Hi,still.py:make",
       "hangs,plane_text,Hi,hang.py:make",
+      "stalls,plane_text,Hi,stall.py:make",
       "dies,plane_text,Hi,die.py:make",
       "../escape,plane_text,Hi,",
       "good,plane_text,again,",
@@ -67,20 +69,22 @@ def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
   ])
   before = set(os.listdir(tmp_path))
   code = cli.main(["batch", roster, "--out", str(out), "--jobs", "2", "--no-video",
-                   "--row-timeout", "20", "--quiet"])  # a row takes about 5 s here
+                   "--row-timeout", "20", "--quiet",  # a row takes about 5 s here
+                   "--limits", "step_timeout_s=2"])
   assert code == 1
   summary = _summary(out)
   status = {key: row["status"] for key, row in summary.items()}
   assert status == {"good:Hi": "passed", "still:Hi": "failed", "hangs:Hi": "error",
-                    "dies:Hi": "error", "../escape:Hi": "error", "good:again": "error",
+                    "stalls:Hi": "failed", "dies:Hi": "error", "../escape:Hi": "error", "good:again": "error",
                     "typo:Hi": "error", "snowman:\u2603": "error", "noimport:Hi": "error"}
   errors = {key: row["error"] for key, row in summary.items()}
   assert "row timeout" in errors["hangs:Hi"] and "SIGKILL" in errors["dies:Hi"]
+  assert "policy_timeout" in errors["stalls:Hi"] and "within 2 s" in errors["stalls:Hi"]
   hung = json.loads((out / "hangs" / "results.json").read_text())  # Gradescope's: no points
   assert hung["score"] == 0 and hung["tests"] == [] and "row timeout" in hung["output"]
   assert "not a plain name" in errors["../escape:Hi"] and "repeats" in errors["good:again"]
   assert "unknown task" in errors["typo:Hi"] and "no glyph" in errors["snowman:\u2603"]
-  assert "does not import" in errors["noimport:Hi"]
+  assert "cannot read the policy file" in errors["noimport:Hi"]
   assert summary["still:Hi"]["passed"] == "no" and summary["still:Hi"]["finished"] == "pass"
   assert summary["still:Hi"]["tracking_rms"] == "fail"
   assert float(summary["good:Hi"]["pen_down_line_error_rms_mm"]) < 0.3
@@ -88,15 +92,15 @@ def test_bad_rows_hung_and_dying_policies_fail_alone(tmp_path, capsys):
   assert set(os.listdir(tmp_path)) == before | {"graded"}
   assert not [n for n in os.listdir(out) if n.startswith(".")]
   assert set(os.listdir(out / "good")) == _BUNDLE
-  assert set(os.listdir(out / "still")) == _BUNDLE
+  assert set(os.listdir(out / "still")) == _BUNDLE | {"plane_text_policy_output.txt"}
   assert "escape" not in " ".join(os.listdir(out)) and not _row_processes(out)
   gallery = (out / "index.html").read_text(encoding="utf-8")
-  assert gallery.count("<article class='card ") == 9 and "good/plane_text_paper.png" in gallery
-  assert "9 rows: 1 passed, 1 failed, 7 errors;" in capsys.readouterr().out
+  assert gallery.count("<article class='card ") == 10 and "good/plane_text_paper.png" in gallery
+  assert "10 rows: 1 passed, 2 failed, 7 errors;" in capsys.readouterr().out
   if browser.CHROMIUM:  # the class's real gallery, as an instructor opens it
     with browser.open_page(str(out / "index.html"), height_px=2400) as page:
-      assert page.evaluate("document.querySelectorAll('.card').length") == 9
-      assert page.evaluate("Array.from(document.images, i => i.naturalWidth > 0)") == [True] * 2
+      assert page.evaluate("document.querySelectorAll('.card').length") == 10
+      assert page.evaluate("Array.from(document.images, i => i.naturalWidth > 0)") == [True] * 3
       page.screenshot(tmp_path / "gallery.png")
       assert page.console_errors == []
     assert iio2.imread(tmp_path / "gallery.png")[..., :3].std() > 20
