@@ -5,9 +5,12 @@
 
 `li_ang`: "Li Ang" set by `planning/layout.layout_text` in the Hershey script
 font at a 12 mm cap height, as a signature on a tablet. Each stroke is
-written at a minimum-jerk speed (40 mm/s on average: slow at its ends, as a
-hand is), sampled at 200 Hz, and pressed hard at its start and lightly at
-its tail (a calligrapher's Dun and Ti). The pen lifts between strokes at
+written at the speed of the two-thirds power law of human movement
+(Lacquaniti, Terzuolo and Viviani, 1983: v = g kappa^(-1/3), so a hand slows
+where its path bends, and nearly stops at a sharp corner), at most 80 mm/s
+and 40 mm/s on average, starting and ending at rest, sampled at 200 Hz,
+and pressed hard at its start and lightly at its tail (a calligrapher's Dun
+and Ti). The pen lifts between strokes at
 0.15 m/s plus 0.12 s. Stored as a tablet stores them: ticks of 0.01 mm,
 milliseconds, 1024 force levels, Y down the page; a traceGroup a word, and
 one a character in it.
@@ -35,6 +38,7 @@ import numpy as np
 from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning import handwriting
 from robowriter_dmc.planning import layout
+from robowriter_dmc.planning import lookahead
 
 _INKML = "http://www.w3.org/2003/InkML"
 _XML_ID = "{http://www.w3.org/XML/1998/namespace}id"
@@ -42,6 +46,9 @@ _OUT = os.path.dirname(handwriting.sample_path("li_ang"))
 
 _TEXT, _FONT, _HEIGHT_M = "Li Ang", "hershey:scripts", 0.012
 _SPEED_MPS, _TRAVEL_MPS, _LIFT_S = 0.04, 0.15, 0.12
+# The power law's fastest speed, the span its curvature is read over, and the length over
+# which a stroke starts from rest and comes to rest.
+_TOP_SPEED_MPS, _BEND_WINDOW_M, _RAMP_M = 0.08, 5e-4, 1e-3
 _RATE_HZ = 200
 _SAMPLE_STEP_M = 2e-5  # the dense polyline each stroke's samples are taken on
 _TICKS_PER_MM, _FORCE_LEVELS, _MARGIN_MM = 100, 1024, 10
@@ -111,13 +118,31 @@ def _force(u):
 
 
 def _stroke_samples(segments):
-  """(points (N, 2) m, u (N,) from 0 to 1, duration s) of one stroke at minimum-jerk speed."""
+  """(points (N, 2) m, u (N,) from 0 to 1, duration s) of one stroke at a hand's speed.
+
+  The speed is the two-thirds power law's, g kappa^(-1/3), at most
+  `_TOP_SPEED_MPS`, times a ramp from rest over `_RAMP_M` at each end; g
+  makes the mean speed `_SPEED_MPS`.
+  """
   dense = geometry.sample_stroke(segments, _SAMPLE_STEP_M)
   arc = geometry.cumulative_length(dense)
-  samples = max(2, int(np.ceil(arc[-1] / _SPEED_MPS * _RATE_HZ)))
-  tau = np.arange(samples + 1) / samples
-  u = tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
-  points = np.stack([np.interp(u * arc[-1], arc, axis) for axis in dense.T], axis=1)
+  length = arc[-1]
+  bend = np.maximum(lookahead.curvature(dense, _BEND_WINDOW_M), 1e-6)
+  ramp = np.sqrt(np.clip(np.minimum(arc, length - arc) / _RAMP_M, 0.0, 1.0))
+
+  def duration(gain):
+    speed = np.minimum(gain * bend ** (-1 / 3), _TOP_SPEED_MPS) * ramp
+    middle = (speed[1:] + speed[:-1]) / 2
+    return np.concatenate([[0.0], np.cumsum(np.diff(arc) / np.maximum(middle, 1e-6))])
+
+  low, high = 1e-4, 1.0  # the gain, by bisection: the mean speed is _SPEED_MPS
+  for _ in range(60):
+    gain = (low + high) / 2
+    low, high = (gain, high) if length / duration(gain)[-1] < _SPEED_MPS else (low, gain)
+  time_s = duration(gain)
+  samples = max(2, int(np.ceil(time_s[-1] * _RATE_HZ)))
+  u = np.interp(np.arange(samples + 1) / _RATE_HZ, time_s, arc) / length
+  points = np.stack([np.interp(u * length, arc, axis) for axis in dense.T], axis=1)
   return points, u, samples / _RATE_HZ
 
 

@@ -67,8 +67,9 @@ def seed(value):
 
 
 # A document a student hands in (a drawing, a recording of their hand): at most this large, so
-# that a file past it (a 50 MB one) is refused unread.
-MAX_DOCUMENT_BYTES = 2_000_000
+# that a file past it (a 50 MB one) is refused unread. A signature's InkML is a few kB, a busy
+# drawing's SVG well under 1 MB.
+MAX_DOCUMENT_BYTES = 4_000_000
 
 
 def is_inline_document(value):
@@ -81,31 +82,42 @@ def document(name, value, what="XML"):
 
   Args:
     name: the keyword, for the messages.
-    value: the document itself (a string starting with "<") or a file's path.
-    what: the kind of document, for the messages ("SVG").
+    value: the document itself (a string starting with "<", or bytes), or
+      a file's path (a string or an `os.PathLike`).
+    what: the kind of document, for the messages ("SVG", "InkML").
 
   Raises:
-    ValueError: not a string, no such file, or more than `MAX_DOCUMENT_BYTES`
-      (checked before a file is read).
+    ValueError: not one of those, no such file, or more than
+      `MAX_DOCUMENT_BYTES` (checked before a file is read).
   """
   accepted = f"a file's path or the {what} itself (a string starting with '<')"
-  if not isinstance(value, str):
-    raise ValueError(f"{name} takes {accepted}, got {type(value).__name__} {value!r:.80}")
-  if is_inline_document(value):
+  if isinstance(value, bytes):
+    source, data = f"an {what} document", value
+  elif isinstance(value, str) and is_inline_document(value):
     source = f"an {what} string"
+    if len(value) > MAX_DOCUMENT_BYTES:  # more bytes than characters: refused unencoded
+      raise ValueError(_too_large(source, len(value)))
     try:  # surrogateescape: a file's bytes handed on as a string (`options.inlined`) come back
       data = value.encode("utf-8", "surrogateescape")
     except UnicodeEncodeError as error:
       raise ValueError(f"{source} has what is not text: {error.reason} at character "
                        f"{error.start}") from None
+  elif isinstance(value, (str, os.PathLike)):
+    path = os.fspath(value)
+    source = f"the {what} file {path[:200]!r}"
+    if not os.path.exists(path):
+      raise ValueError(f"{name}={path[:200]!r}: no such file; {name} takes {accepted}")
+    if not os.path.isfile(path):
+      raise ValueError(f"{name}={path[:200]!r} is not a file; {name} takes {accepted}")
+    if os.path.getsize(path) > MAX_DOCUMENT_BYTES:
+      raise ValueError(_too_large(source, os.path.getsize(path)))
+    try:
+      with open(path, "rb") as f:
+        data = f.read(MAX_DOCUMENT_BYTES + 1)  # a file that grew since: still no more than this
+    except OSError as error:
+      raise ValueError(f"{source} cannot be read: {error.strerror}") from None
   else:
-    source = f"the {what} file {value!r}"
-    if not os.path.isfile(value):
-      raise ValueError(f"{name}={value!r}: no such file; {name} takes {accepted}")
-    if os.path.getsize(value) > MAX_DOCUMENT_BYTES:
-      raise ValueError(_too_large(source, os.path.getsize(value)))
-    with open(value, "rb") as f:
-      data = f.read(MAX_DOCUMENT_BYTES + 1)  # a file that grew since: still no more than this
+    raise ValueError(f"{name} takes {accepted}, got {type(value).__name__} {value!r:.80}")
   if len(data) > MAX_DOCUMENT_BYTES:
     raise ValueError(_too_large(source, len(data)))
   return data, source

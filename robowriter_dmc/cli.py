@@ -280,6 +280,8 @@ def _run(args):
         f"{figures.pen_down_line_error_rms_mm:.3f} mm RMS from the planned line")
   if figures.pen_up_travel_m is not None:
     print(f"  {report_lib.travel_words(figures)}")
+  if figures.hand_strokes is not None:
+    print(f"  a recorded hand: {report_lib.hand_words(figures)}")
   if run.fault:
     print(f"robowriter: the episode ended early: {run.fault}", file=sys.stderr)
   elif not run.terminated:

@@ -25,10 +25,13 @@ from robowriter_dmc.planning import plan
 # What a value is. NUMBERS is a tuple of numbers (the surface offset).
 FLAG, NUMBER, CHOICE, TEXT, NUMBERS = "flag", "number", "choice", "text", "numbers"
 # The task families, by the suite's tags: what is written, and on what.
-NAME, TEXT_TASKS, DRAWING, PLANE, SPHERE = "name", "text", "drawing", "plane", "sphere"
-_EVERY_TASK = (PLANE, SPHERE, NAME, TEXT_TASKS, DRAWING)
+NAME, TEXT_TASKS, DRAWING, HANDWRITING = "name", "text", "drawing", "handwriting"
+PLANE, SPHERE = "plane", "sphere"
+_EVERY_TASK = (PLANE, SPHERE, NAME, TEXT_TASKS, DRAWING, HANDWRITING)
 # What writes characters: the text's options (the font, the wrap) are theirs.
 _LETTERS = (NAME, TEXT_TASKS)
+# What is drawn from a document, sized by its height or its width.
+_DOCUMENTS = (DRAWING, HANDWRITING)
 # The suite's keywords that every task takes besides its options.
 SUITE_KEYWORDS = ("random", "time_limit", "environment_kwargs")
 # A cell of a roster, or a flag's word: what counts as True or False.
@@ -59,7 +62,8 @@ class Option:
     choices: a CHOICE's checked.
     accepted: a TEXT's accepted values, in words, for its message.
     tasks: the task families that take it (tags: "plane", "sphere",
-      "name", "text"); a task takes it if it has any of them.
+      "name", "text", "drawing", "handwriting"); a task takes it if it has
+      any of them.
     field: its `TaskSettings` attribute (default: `name`).
     timing: a parameter of the timing policy (`TaskSettings.timing_params`).
     on_command_line: whether `run` and `view` have a flag for it (the
@@ -158,6 +162,11 @@ OPTIONS = (
     Option("svg", TEXT, "the drawing: an SVG file's path, or the SVG itself; its stroked "
            "shapes are drawn, fills are not hatched (default: the package's house with a sun)",
            accepted="an SVG file's path or the SVG itself", tasks=(DRAWING,), document=True),
+    Option("inkml", TEXT, "the recorded hand: an InkML file's path, or the InkML itself; its "
+           "pen-down traces are written in their recorded order (default: the package's "
+           "\"Li Ang\" sample, with times and a pen force)",
+           accepted="an InkML file's path or the InkML itself", tasks=(HANDWRITING,),
+           document=True),
     # On what.
     Option("radius", NUMBER, "the sphere's radius", 1.3, *_RADIUS_RANGE_M, unit="m",
            tasks=(SPHERE,), field="radius_m"),
@@ -167,18 +176,19 @@ OPTIONS = (
     Option("controller", CHOICE, "'builtin': the built-in controller writes and the action "
            "offsets its joint targets; 'external': the action is the joint velocities",
            "builtin", choices=CONTROLLERS, on_command_line=False),
-    Option("timing", CHOICE, "the timing policy: look-ahead ('blended') or the brief's "
-           "minimum jerk", "blended", choices=tuple(plan.TIMINGS)),
+    Option("timing", CHOICE, "the timing policy: look-ahead ('blended'), the brief's minimum "
+           "jerk, or ('recorded', the handwriting tasks) the writer's own pace, slowed until "
+           "the arm keeps up", "blended", choices=tuple(plan.TIMINGS)),
     Option("pen", CHOICE, "the pen held upright, along the surface normal, or a brush along "
            "the normal (thick and thin strokes)", "vertical", choices=PEN_MODES),
     Option("font", TEXT, "the Latin font: 'hershey:NAME' or 'grid' (default hershey:futural)",
            accepted="a font name ('hershey:NAME' or 'grid')", tasks=_LETTERS),
-    Option("height", NUMBER, "the cap height, or a drawing's height (default: as large as "
-           "fits, text at most 0.06 m)", None, layout.MIN_HEIGHT_M, 0.5, unit="m",
+    Option("height", NUMBER, "the cap height, or a drawing's or a hand's height (default: as "
+           "large as fits, text at most 0.06 m)", None, layout.MIN_HEIGHT_M, 0.5, unit="m",
            field="height_m"),
-    Option("width", NUMBER, "the drawing's width, its height following (default: as large "
-           "as fits)", None, layout.MIN_HEIGHT_M, 1.0, unit="m", tasks=(DRAWING,),
-           field="width_m"),
+    Option("width", NUMBER, "the drawing's or the hand's width, its height following "
+           "(default: as large as fits)", None, layout.MIN_HEIGHT_M, 1.0, unit="m",
+           tasks=_DOCUMENTS, field="width_m"),
     Option("wrap", FLAG, "break lines at spaces to fit the area", False, tasks=_LETTERS),
     Option("damping", NUMBER, "the IK's damped-least-squares lambda", 0.1, 0.0, 1.0),
     # Where the surface really lies.
@@ -227,6 +237,8 @@ class TaskSettings:
     text: what is written; for the *_name tasks, their three lines.
     name, pinyin, student_id: the *_name tasks' lines.
     svg: the *_drawing tasks' SVG: a file's path, or the SVG itself.
+    inkml: the *_handwriting tasks' InkML: a file's path, or the InkML
+      itself.
     radius_m, convex: the sphere tasks' sphere.
     controller, timing, pen, font, height_m, width_m, wrap, damping: how it
       is written.
@@ -241,6 +253,7 @@ class TaskSettings:
   pinyin: Optional[str]
   student_id: Optional[str]
   svg: Optional[str]
+  inkml: Optional[str]
   radius_m: Optional[float]
   convex: Optional[bool]
   controller: str
@@ -264,8 +277,8 @@ def check(task_name, task_tags, kwargs):
 
   Args:
     task_name: the task's name, for the messages.
-    task_tags: its families' tags ("plane" or "sphere"; "name", "text" or
-      "drawing").
+    task_tags: its families' tags ("plane" or "sphere"; "name", "text",
+      "drawing" or "handwriting").
     kwargs: the options given, by name (not `SUITE_KEYWORDS`).
 
   Raises:
@@ -287,6 +300,10 @@ def check(task_name, task_tags, kwargs):
            if o.name in kwargs and not (kwargs[o.name] is None and o.default is None)}
   if "surface_offset" in given:
     given["surface_offset"] = _surface_offset(given["surface_offset"], SPHERE in task_tags)
+  if given.get("timing") == "recorded" and HANDWRITING not in task_tags:
+    raise ValueError(f"timing='recorded' replays a recorded hand's pace: only the handwriting "
+                     f"tasks take it; {task_name} takes timing "
+                     f"{[t for t in BY_NAME['timing'].choices if t != 'recorded']}")
   _check_together(given)
   fields = {o.field or o.name: None for o in OPTIONS if not o.timing}
   fields.update({o.field or o.name: given.get(o.name, o.default) for o in taken if not o.timing})

@@ -88,6 +88,15 @@ def _drawing(settings, area):
                       settings.width_m)
 
 
+def _handwriting(settings, area):
+  """The *_handwriting tasks' content: no text, and the recorded hand placed on the area."""
+  from robowriter_dmc.planning import handwriting
+  from robowriter_dmc.planning.handwriting import placed
+  recording = handwriting.read(settings.inkml or handwriting.sample_path(
+      handwriting.DEFAULT_SAMPLE))
+  return "", placed.place(recording, area, settings.height_m, settings.width_m)
+
+
 def _environment(task, random, time_limit, environment_kwargs):
   """The task's environment, after its time limit and environment keywords are checked."""
   needed = task.minimum_time_limit_s()
@@ -212,6 +221,20 @@ def sphere_drawing(random=None, time_limit=None, environment_kwargs=None, **task
                   environment_kwargs, task_options)
 
 
+@SUITE.add(options.PLANE, options.HANDWRITING, _NO_REWARD_VIZ)
+def plane_handwriting(random=None, time_limit=None, environment_kwargs=None, **task_options):
+  """A recorded hand (InkML) on the table."""
+  return _writing("plane_handwriting", _desk, _handwriting, random, time_limit,
+                  environment_kwargs, task_options)
+
+
+@SUITE.add(options.SPHERE, options.HANDWRITING, _NO_REWARD_VIZ)
+def sphere_handwriting(random=None, time_limit=None, environment_kwargs=None, **task_options):
+  """A recorded hand (InkML) on a sphere."""
+  return _writing("sphere_handwriting", _sphere_cap, _handwriting, random, time_limit,
+                  environment_kwargs, task_options)
+
+
 # Each task's docstring lists what it takes: `help(suite.sphere_text)`.
 for _name, _function in SUITE.items():
   _function.__doc__ += "\n\nTask options (all optional):\n  " + options.help_text(
@@ -225,7 +248,8 @@ def load(task_name, task_kwargs=None, environment_kwargs=None):
 
   Args:
     task_name: one of `ALL_TASKS`: "plane_name", "plane_text",
-      "plane_drawing", "sphere_name", "sphere_text" or "sphere_drawing".
+      "plane_drawing", "plane_handwriting", "sphere_name", "sphere_text",
+      "sphere_drawing" or "sphere_handwriting".
     task_kwargs: the task's options (`options.help_text`, or the task's own
       docstring, lists them) and `random`, `time_limit`.
     environment_kwargs: keyword arguments for `composer.Environment`.

@@ -25,7 +25,7 @@ from robowriter_dmc import suite as robowriter_suite
 
 def _import_suite_test():
   ours = tuple(t for t in suite.ALL_TASKS if t[0] == robowriter_suite.DOMAIN)
-  assert len(ours) == 6, ours
+  assert len(ours) == len(robowriter_suite.ALL_TASKS) == 8, ours
   sys.modules.pop("dm_control.suite.suite_test", None)
   assert not set(ours) & set(suite.REWARD_VIZ)
   with mock.patch.object(suite, "ALL_TASKS", ours), mock.patch.object(suite, "REWARD_VIZ", ours):
@@ -46,7 +46,7 @@ def _skipped(self):
 
 
 class TestRobowriterKeepsTheSuiteContract(_suite_test.SuiteTest):
-  """Every test of dm_control's SuiteTest over the six tasks; one skipped, for the reason below."""
+  """Every test of dm_control's SuiteTest over our eight tasks; one skipped, as said below."""
 
   locals().update(dict.fromkeys(_NOT_OURS))  # REWARD_VIZ's cases: none of ours (see above)
   locals().update(dict.fromkeys(_RANDOMIZED, _skipped))  # the one test that contradicts the brief
@@ -55,7 +55,7 @@ class TestRobowriterKeepsTheSuiteContract(_suite_test.SuiteTest):
 def test_the_suite_test_ran_over_our_tasks_only():
   names = [n for n in dir(TestRobowriterKeepsTheSuiteContract)
            if n.startswith("test_task_conforms")]
-  assert len(names) == 6 and len(_RANDOMIZED) == 6  # one per robowriter task
+  assert len(names) == 8 and len(_RANDOMIZED) == 8  # one per robowriter task
   # No task of ours claims reward visualisation, so that test has no cases here.
   assert _NOT_OURS and all(getattr(TestRobowriterKeepsTheSuiteContract, n) is None
                            for n in _NOT_OURS)

@@ -8,16 +8,18 @@ import robowriter_dmc
 from robowriter_dmc import dm_control_compat
 from robowriter_dmc import suite
 
-_TASKS = ("plane_name", "plane_text", "plane_drawing", "sphere_name", "sphere_text",
-          "sphere_drawing")
+_TASKS = ("plane_name", "plane_text", "plane_drawing", "plane_handwriting", "sphere_name",
+          "sphere_text", "sphere_drawing", "sphere_handwriting")
 
 
-def test_the_six_tasks_are_registered():
+def test_the_eight_tasks_are_registered():
   assert set(robowriter_dmc.ALL_TASKS) == set(_TASKS)
   assert set(dm_suite.TASKS_BY_DOMAIN["robowriter"]) == set(_TASKS)
   assert {("robowriter", t) for t in _TASKS} <= set(dm_suite.ALL_TASKS)
-  assert set(suite.SUITE.tagged("sphere")) == {"sphere_name", "sphere_text", "sphere_drawing"}
+  assert set(suite.SUITE.tagged("sphere")) == {"sphere_name", "sphere_text", "sphere_drawing",
+                                               "sphere_handwriting"}
   assert set(suite.SUITE.tagged("drawing")) == {"plane_drawing", "sphere_drawing"}
+  assert set(suite.SUITE.tagged("handwriting")) == {"plane_handwriting", "sphere_handwriting"}
 
 
 def test_dm_control_suite_loads_a_task_with_kwargs():

@@ -93,7 +93,9 @@ def render(task_name, report, files):
 
 
 def _content(figures):
-  """What was written, in words: the text, or a drawing's pen-up travel in both orders."""
+  """What was written, in words: the text, a drawing's pen-up travel in both orders, or a hand."""
+  if figures.hand_strokes is not None:
+    return html.escape(f"A recorded hand: {report_lib.hand_words(figures)}")
   if figures.pen_up_travel_m is None:
     return f"Text: <q>{html.escape(str(figures.text))}</q>"
   return html.escape(f"A drawing: {report_lib.travel_words(figures)}")

@@ -76,6 +76,10 @@ _WALL = ("wall_time_s", "real_time_factor")
 # A drawing's pen-up travel, in the order drawn and in its file's order: only a drawing has them.
 _DRAWING = ("pen_up_travel_m", "pen_up_travel_s", "file_order_pen_up_travel_m",
             "file_order_pen_up_travel_s", "file_order_plan_duration_s")
+# A recorded hand's strokes, those with their times and their force, and how much slower than
+# recorded they were replayed: only a hand has them.
+_HANDWRITING = ("hand_strokes", "hand_timed_strokes", "hand_pressed_strokes",
+                "replay_time_scale")
 # The checks' own figures: the report has them as their checks' `measured`, not among its figures.
 _CHECKS_ONLY = ("start_pose_error_rad", "ink_outside_area_mm", "travel_drag_max_mm")
 
@@ -136,6 +140,12 @@ class Figures:
       file_order_plan_duration_s: the same, and the whole plan's duration,
       had the strokes been drawn in the file's own order (planned, not
       drawn).
+    hand_strokes, hand_timed_strokes, hand_pressed_strokes: a recorded
+      hand's strokes, and how many of them have their recorded times and
+      force; None for text or a drawing.
+    replay_time_scale: how many times slower than recorded the hand was
+      written (timing "recorded": one factor K for every timed stroke,
+      the smallest that keeps the arm's limits); None without a replay.
     start_pose_error_rad: the first joint angles' largest distance to the
       start pose; None for no steps. A check's own figure, not in `to_json()`.
     ink_outside_area_mm: how far the farthest ink lies outside the writing
@@ -184,6 +194,10 @@ class Figures:
   file_order_pen_up_travel_m: Optional[float] = None
   file_order_pen_up_travel_s: Optional[float] = None
   file_order_plan_duration_s: Optional[float] = None
+  hand_strokes: Optional[int] = None
+  hand_timed_strokes: Optional[int] = None
+  hand_pressed_strokes: Optional[int] = None
+  replay_time_scale: Optional[float] = None
   start_pose_error_rad: Optional[float] = None
   ink_outside_area_mm: Optional[float] = None
   travel_drag_max_mm: Optional[float] = None
@@ -197,6 +211,8 @@ class Figures:
       left_out.update(_WALL)
     if self.pen_up_travel_m is None:
       left_out.update(_DRAWING)
+    if self.hand_strokes is None:
+      left_out.update(_HANDWRITING)
     data = {field.name: getattr(self, field.name) for field in dataclasses.fields(self)
             if field.name not in left_out}
     data["surface_offset"] = list(self.surface_offset)
@@ -209,7 +225,7 @@ class Figures:
     Raises:
       KeyError: a figure every report has is missing.
     """
-    optional = {*_PEN_FORCE, *_WALL, *_DRAWING, *_CHECKS_ONLY}
+    optional = {*_PEN_FORCE, *_WALL, *_DRAWING, *_HANDWRITING, *_CHECKS_ONLY}
     values = {field.name: data.get(field.name) if field.name in optional else data[field.name]
               for field in dataclasses.fields(cls)}
     return cls(**dict(values, surface_offset=tuple(values["surface_offset"])))
@@ -237,6 +253,15 @@ def _pen_force_figures(record, setpoint_n):
     figures[f"{name}_pen_force_min_n"] = float(force.min())
     figures[f"{name}_pen_force_max_n"] = float(force.max())
   return figures
+
+
+def hand_words(figures):
+  """A recorded hand's strokes, their times and force, and its replay, in words (one line)."""
+  words = (f"{figures.hand_strokes} strokes, {figures.hand_timed_strokes} with their recorded "
+           f"times and {figures.hand_pressed_strokes} with their pen force")
+  if figures.replay_time_scale is not None:
+    words += f"; replayed {figures.replay_time_scale:.2f} times slower than written"
+  return words
 
 
 def travel_words(figures):
@@ -324,8 +349,13 @@ def evaluate(task, wall_time_s=None):
   if wall_time_s is not None:
     extra.update(wall_time_s=float(wall_time_s),
                  real_time_factor=sim_time / wall_time_s if wall_time_s > 0 else None)
-  if task.drawing is not None:
+  if task.file_order_plan() is not None:
     extra.update(_travel_figures(task))
+  if hasattr(task.drawing, "recording"):
+    extra.update(hand_strokes=len(task.layout.strokes),
+                 hand_timed_strokes=task.drawing.timed_strokes,
+                 hand_pressed_strokes=task.drawing.pressed_strokes,
+                 replay_time_scale=task.replay_time_scale)
   return Figures(
       text=task.text,
       controller=task.controller,

@@ -52,11 +52,13 @@ class Row:
   def text(self):
     """What the run writes, as the roster gives it ("" for a task's default).
 
-    A drawing's is its file's name, or "an SVG drawing" for the SVG itself.
+    A drawing's or a recorded hand's is its file's name, or "an SVG
+    drawing" or "an InkML recording" for the document itself.
     """
-    svg = self.options.get("svg")
-    if svg:
-      return "an SVG drawing" if checked.is_inline_document(svg) else os.path.basename(svg)
+    for column, inline in (("svg", "an SVG drawing"), ("inkml", "an InkML recording")):
+      document = self.options.get(column)
+      if document:
+        return inline if checked.is_inline_document(document) else os.path.basename(document)
     return self.options.get("text") or self.options.get("name") or ""
 
   def run_arguments(self):

@@ -14,6 +14,11 @@ a calligrapher does (the brief's "Dynamic Z-Axis Modulation"):
 - "Ti": lift toward the tail, so the stroke ends in a thin point;
 - lift slightly on fast straights.
 
+A recorded hand's stroke that has its pen force (InkML's F, 0 to 1) is
+pressed by it instead: the depth runs linearly from `light_m` at no force to
+`heavy_m`, the belly, at the recording's full force, so a heavy press
+writes a wide stroke and the writer's own Dun and Ti are the ones written.
+
 The depth is planned; the width is measured from the depth the simulated
 tip really reached (`WritingTask.ink_widths`). Figures: docs/contact.md.
 """
@@ -55,6 +60,8 @@ class BrushProfile:
       the stroke (at most `tail_length_m`).
     turn_m: extra at a slow, sharp turn (turning `turn_rad_per_m` or more).
     fast_lift_m: less at the plan's top speed, in proportion to the speed.
+    light_m, heavy_m: a recorded stroke's depth at no force and at full
+      force (`pressed`): just touching, and the belly.
   """
   depth_m: float = 0.0022
   press_m: float = 0.0036
@@ -65,6 +72,12 @@ class BrushProfile:
   turn_m: float = 0.0012
   turn_rad_per_m: float = 300.0
   fast_lift_m: float = 0.0006
+  light_m: float = 0.0002
+  heavy_m: float = DEPTH_BELLY_M
+
+  def pressed(self, force):
+    """(N,) depths, metres, for a recorded stroke's (N,) pen force, 0 to 1."""
+    return self.light_m + (self.heavy_m - self.light_m) * np.clip(force, 0.0, 1.0)
 
   def depths(self, points, speed_mps, top_speed_mps):
     """(N,) depths along one stroke's (N, 3) planned points, metres.
@@ -90,10 +103,11 @@ class BrushProfile:
     return np.clip(depth, 0.0, DEPTH_BELLY_M)
 
 
-def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01):
+def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01, force=None):
   """The depth to press at each tick of a tabulated plan, metres.
 
-  Each stroke (a run of pen-down ticks) gets `profile.depths`; the depth
+  Each stroke (a run of pen-down ticks) gets `profile.depths`, or, if it has
+  a recorded force at every tick, `profile.pressed`; the depth
   fades in over the last `fade_m` of the descent before a stroke, and out
   over the first of the lift after it, by the plan's height over the surface.
 
@@ -104,6 +118,8 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
     surface: the planned `Surface`.
     profile: a `BrushProfile`; the default one if None.
     fade_m: the height over which the depth fades in and out, m.
+    force: (T,) the plan's recorded pen force, 0 to 1, NaN where it has
+      none; or None.
   """
   profile = profile or BrushProfile()
   pen_down = np.asarray(pen_down, bool)
@@ -112,7 +128,11 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
   top_speed = float(speed[pen_down].max(initial=0.0))
   runs = geometry.runs(pen_down)
   for start, stop in runs:
-    depth[start:stop] = profile.depths(position[start:stop], speed[start:stop], top_speed)
+    recorded = None if force is None else np.asarray(force[start:stop], dtype=float)
+    if recorded is not None and np.all(np.isfinite(recorded)):
+      depth[start:stop] = profile.pressed(recorded)
+    else:
+      depth[start:stop] = profile.depths(position[start:stop], speed[start:stop], top_speed)
   if not runs:
     return depth
   # Pen up: the depth of the nearest stroke's end, faded by the height.

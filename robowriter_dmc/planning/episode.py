@@ -2,7 +2,9 @@
 
 The strokes are planned by `plan.plan_strokes` under the timing policy; the
 look-ahead timing also gets a joint-speed cap along each path, from the
-task Jacobian walked in plan order (`ik.pen_speed_limits`). The approach and
+task Jacobian walked in plan order (`ik.pen_speed_limits`), and so does the
+recorded timing, whose replayed strokes are then all slowed by one factor
+(`recorded_timing.uniformly`). The approach and
 the return are straight lines in joint space between the start pose and IK
 solutions near the brief's rest pose.
 """
@@ -14,6 +16,7 @@ import numpy as np
 from robowriter_dmc.planning import ik as ik_lib
 from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import plan as plan_lib
+from robowriter_dmc.planning import recorded_timing
 from robowriter_dmc.robots import ur5e
 
 PEN_MODES = ("vertical", "normal")
@@ -45,7 +48,8 @@ def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s)
     layout: the `layout.Layout` to write.
     surface: the `Surface` it is written on.
     pen_mode: one of `PEN_MODES`.
-    timing: the timing policy (`lookahead.BlendedTiming` or `timing.MinJerkTiming`).
+    timing: the timing policy (`lookahead.BlendedTiming`,
+      `recorded_timing.RecordedTiming` or `timing.MinJerkTiming`).
     kinematics: function q -> (tip_pos, jac_pos, pen_axis, jac_rot).
     lift_m: pen-up height above the surface, metres.
     clock_s: the control step, seconds (the plan is tabulated on it).
@@ -57,6 +61,8 @@ def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s)
     timing = dataclasses.replace(
         timing, joint_speed_caps=_joint_speed_caps(layout, surface, pen_mode, kinematics))
   strokes = plan_lib.plan_strokes(layout, surface, timing, lift_m=lift_m)
+  if isinstance(timing, recorded_timing.RecordedTiming):
+    strokes, _ = recorded_timing.uniformly(strokes, timing.time_scale)
   return _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s)
 
 
@@ -101,8 +107,8 @@ def carried_plan(plan, offset, pivot_xy, surface, pen_mode, kinematics, clock_s)
     kinematics: function q -> (tip_pos, jac_pos, pen_axis, jac_rot).
     clock_s: the control step, s.
   """
-  strokes = [plan_lib.PathMove(points=offset.apply(m.points, pivot_xy), law=m.law,
-                               pen_down=m.pen_down) for m in plan.moves[1:-1]]
+  strokes = [dataclasses.replace(m, points=offset.apply(m.points, pivot_xy))
+             for m in plan.moves[1:-1]]
   return _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s)
 
 

@@ -5,6 +5,7 @@ plane and the sphere tasks share it; a `Surface` then lifts it into space.
 """
 
 import dataclasses
+from typing import Optional
 import unicodedata
 
 import numpy as np
@@ -65,12 +66,21 @@ class Stroke:
 
   Attributes:
     segments: Bezier control-point arrays, (degree + 1, 2), metres.
-    char: the character the stroke belongs to.
-    char_index: that character's index in the text.
+    char: the character the stroke belongs to ("" in a drawing).
+    char_index: that character's index in the text (a drawing's: the
+      stroke's place in its order).
+    time_s: a recorded stroke's (len(segments) + 1,) times at its vertices
+      (the first point of each straight segment, then the last's end),
+      seconds from the stroke's start; None if it has none (`timing`
+      "recorded" replays them).
+    force: the recorded pen force, 0 to 1, at the same vertices; None if
+      it has none (a brush presses by it).
   """
   segments: tuple
   char: str
   char_index: int
+  time_s: Optional[np.ndarray] = None
+  force: Optional[np.ndarray] = None
 
 
 @dataclasses.dataclass(frozen=True)

@@ -175,11 +175,27 @@ def time_law(arc, speed, smoothing_s, clock_s=_CLOCK_S):
   tau = np.minimum(clock - vertex_time[i], vertex_time[i + 1] - vertex_time[i])
   s = np.minimum(arc[i] + start_speed[i] * tau + 0.5 * accel[i] * tau**2, arc[i + 1])
   s[-1] = arc[-1]
+  return smoothed_law(s, smoothing_s, clock_s)
+
+
+def smoothed_law(s, smoothing_s, clock_s=_CLOCK_S):
+  """The `SampledLaw` of arc lengths `s` on the clock, its velocity smoothed in time.
+
+  Two moving averages of `smoothing_s` each: the motion starts and ends at
+  rest, its acceleration is continuous and its length is kept; the path is
+  not changed, only its pace.
+
+  Args:
+    s: (T,) arc length at each tick from 0, metres, never decreasing.
+    smoothing_s: the length of each moving average, seconds.
+    clock_s: the tick, seconds.
+  """
+  length = s[-1]
   velocity = np.diff(s) / clock_s  # mean velocity over each tick
   width = max(1, int(round(smoothing_s / clock_s)))
   velocity = _box(_box(velocity, width), width)
   s = np.concatenate([[0.0], np.cumsum(velocity) * clock_s])
-  s[-1] = arc[-1]  # the filters keep the sum: this only removes rounding
+  s[-1] = length  # the filters keep the sum: this only removes rounding
   # Speed at each tick: the mean of the ticks either side, zero at the ends.
   at_ticks = np.concatenate([[0.0], (velocity[:-1] + velocity[1:]) / 2, [0.0]])
   return SampledLaw(s=s, speed=at_ticks, clock_s=clock_s)
@@ -234,15 +250,17 @@ class BlendedTiming:
     if not self.travel_corner_m >= 0:
       raise ValueError(f"travel_corner_m must be >= 0, got {self.travel_corner_m}")
 
-  def moves(self, pieces, pen_down, step_m, surface=None):
+  def moves(self, pieces, pen_down, step_m, surface=None, stroke=None):
     """[(points, law)]: a stroke (or hop) as paced paths, one per stretch between stops.
 
     A stroke's joins are rounded within the tolerance, unless they are sharp
     corners: there the pen stops, and each stretch between stops is paced on
     its own, from rest to rest, so the velocity never jumps. A pen-down path
     is put back onto `surface` (straight down, as the layout was) after its
-    corners are rounded, if a surface is given.
+    corners are rounded, if a surface is given. `stroke`, the layout's
+    stroke the pieces draw, is not needed here.
     """
+    del stroke
     if pen_down:
       path = geometry.round_corners(pieces, np.inf, step_m, self.corner_tolerance_m,
                                     self.sharp_corner_rad)

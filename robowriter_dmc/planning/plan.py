@@ -16,10 +16,14 @@ import numpy as np
 
 from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning import lookahead
+from robowriter_dmc.planning import recorded_timing
 from robowriter_dmc.planning import timing as timing_lib
 
 # The timing policies a task can be asked for by name (task_kwarg `timing`).
-TIMINGS = {"blended": lookahead.BlendedTiming, "minjerk": timing_lib.MinJerkTiming}
+TIMINGS = {"blended": lookahead.BlendedTiming, "minjerk": timing_lib.MinJerkTiming,
+           "recorded": recorded_timing.RecordedTiming}
+# The timing policies' fields that are not task options.
+_NOT_OPTIONS = ("joint_speed_caps", "time_scale")
 
 
 def make_timing(name, **params):
@@ -34,7 +38,7 @@ def make_timing(name, **params):
   if name not in TIMINGS:
     raise ValueError(f"timing must be one of {tuple(TIMINGS)}, got {name!r}")
   policy = TIMINGS[name]
-  fields = [f.name for f in dataclasses.fields(policy) if f.name != "joint_speed_caps"]
+  fields = [f.name for f in dataclasses.fields(policy) if f.name not in _NOT_OPTIONS]
   settings = {}
   for key, value in params.items():
     matches = [f for f in fields if f == key or f.rsplit("_", 1)[0] == key]
@@ -70,11 +74,13 @@ class PathMove:
 
   The position moves along the polyline's chords; the velocity's direction
   turns smoothly between the tangents at the vertices, so a finely sampled
-  curve gives a velocity without a kink at every vertex.
+  curve gives a velocity without a kink at every vertex. `force`, if given,
+  is a recorded pen force (0 to 1) at each point (`force_at`).
   """
   points: np.ndarray
   law: timing_lib.MinJerk  # or any law with `duration_s` and `at(t) -> (s, ds/dt)`
   pen_down: bool
+  force: Optional[np.ndarray] = None
 
   def __post_init__(self):
     # Python lists: `at` runs every control step, on a handful of numbers.
@@ -93,6 +99,12 @@ class PathMove:
   @property
   def end(self):
     return self.points[-1]
+
+  def force_at(self, t):
+    """The recorded pen force (0 to 1) where the tip is at time t; None without one."""
+    if self.force is None:
+      return None
+    return float(np.interp(self.law.at(t)[0], self._arc, self.force))
 
   def at(self, t):
     s, speed = self.law.at(t)
@@ -169,7 +181,7 @@ class Plan:
     ticks = int(self.duration_s / clock_s) + 1
     table = dict(move=np.zeros(ticks, int), position=np.zeros((ticks, 3)),
                  velocity=np.zeros((ticks, 3)), cartesian=np.zeros(ticks, bool),
-                 pen_down=np.zeros(ticks, bool))
+                 pen_down=np.zeros(ticks, bool), force=np.full(ticks, np.nan))
     for tick in range(ticks):
       k, sample = self._sample(tick * clock_s)
       table["move"][tick] = k
@@ -177,6 +189,8 @@ class Plan:
         table["cartesian"][tick] = True
         table["position"][tick], table["velocity"][tick] = sample.tip_pos, sample.tip_vel
         table["pen_down"][tick] = sample.pen_down
+        if self.moves[k].force is not None:
+          table["force"][tick] = self.moves[k].force_at(tick * clock_s - self._starts[k])
     for column in table.values():
       column.flags.writeable = False  # `locate` hands out its rows: nobody may change them
     # What `locate` returns at each Cartesian tick, made once: the table's rows.
@@ -214,7 +228,8 @@ class Plan:
     """The tabulated samples at every tick of `clock_s`, a dict of arrays (copies).
 
     Keys: move (index), position (m) and velocity (m/s) of the tip target,
-    cartesian (a path move's tick) and pen_down; (T,) or (T, 3).
+    cartesian (a path move's tick), pen_down, and force (a recorded pen
+    force, 0 to 1; NaN where the plan has none); (T,) or (T, 3).
 
     Raises:
       ValueError: if the plan was made without `clock_s`.
@@ -276,9 +291,11 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
 
   moves, previous_xy = [], None
 
-  def add(pieces, pen_down):
-    for points, law in timing.moves(pieces, pen_down, step_m, surface):
-      moves.append(PathMove(points=points, law=law, pen_down=pen_down))
+  def add(pieces, pen_down, stroke=None):
+    paced = timing.moves(pieces, pen_down, step_m, surface, stroke=stroke)
+    forces = _forces(stroke, [points for points, _ in paced])
+    for (points, law), force in zip(paced, forces):
+      moves.append(PathMove(points=points, law=law, pen_down=pen_down, force=force))
 
   for stroke in layout.strokes:
     start_xy = stroke.segments[0][0]
@@ -289,8 +306,26 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
       hop += [line(end, end + up), surface.project(line(previous_xy, start_xy)) + up]
     add(hop + [line(start + up, start)], pen_down=False)
     add([surface.project(geometry.sample_segment(s, step_m)) for s in stroke.segments],
-        pen_down=True)
+        pen_down=True, stroke=stroke)
     previous_xy = stroke.segments[-1][-1]
   end = surface.project(previous_xy)[0]
   add([line(end, end + up)], pen_down=False)
   return moves
+
+
+def _forces(stroke, paths):
+  """A recorded stroke's force at each point of the paths that write it, or a None for each.
+
+  The force is the stroke's at the same fraction of its length: the timing
+  may round a path's corners, which moves its points along it a little.
+  """
+  if stroke is None or stroke.force is None:
+    return [None] * len(paths)
+  vertices = np.array([s[0] for s in stroke.segments] + [stroke.segments[-1][-1]], dtype=float)
+  along = geometry.cumulative_length(vertices)
+  ends = np.cumsum([0.0] + [geometry.polyline_length(p) for p in paths])
+  forces = []
+  for start, path in zip(ends, paths):
+    fraction = (start + geometry.cumulative_length(path)) / max(ends[-1], 1e-15)
+    forces.append(np.interp(fraction * along[-1], along, stroke.force))
+  return forces

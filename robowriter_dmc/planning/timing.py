@@ -86,9 +86,9 @@ class MinJerkTiming:
   travel_accel_mps2: float = 1.5
   min_move_s: float = 0.1
 
-  def moves(self, pieces, pen_down, step_m, surface=None):
+  def moves(self, pieces, pen_down, step_m, surface=None, stroke=None):
     """[(points, law)]: each piece of a stroke or hop its own move, from rest to rest."""
-    del step_m, surface  # the pieces are sampled and on the surface already
+    del step_m, surface, stroke  # the pieces are sampled and on the surface already
     return [(points, self.law(geometry.polyline_length(points), pen_down)) for points in pieces]
 
   def law(self, length, pen_down):

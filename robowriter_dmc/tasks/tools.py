@@ -99,7 +99,8 @@ class Brush(Ballpoint):
     del pen_axis, lift_m
     ticks = plan.table()
     self._depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
-                                        ticks["pen_down"] & ticks["cartesian"], surface).tolist()
+                                        ticks["pen_down"] & ticks["cartesian"], surface,
+                                        force=ticks["force"]).tolist()
     self._surface, self._step_s = surface, step_s
 
   def reset(self, surface):

@@ -35,6 +35,7 @@ from robowriter_dmc.planning import ik as ik_lib
 from robowriter_dmc.planning import layout as layout_lib
 from robowriter_dmc.planning import offset as offset_lib
 from robowriter_dmc.planning import plan as plan_lib
+from robowriter_dmc.planning import recorded_timing
 from robowriter_dmc.robots import ur5e
 from robowriter_dmc.tasks import actions
 from robowriter_dmc.tasks import faults as faults_lib
@@ -75,8 +76,9 @@ class WritingTask(composer.Task):
       `tools.SprungNib`) with its pen, which the task attaches to the arm.
     jitter_bounds: `surface_jitter`'s bounds for this surface's kind
       (`offset.PLANE_JITTER` or `offset.SPHERE_JITTER`).
-    drawing: a `drawing.Drawing` to write instead of text (`text` is then
-      ""), or None.
+    drawing: a `drawing.Drawing` or a recorded hand
+      (`handwriting.placed.Handwriting`) to write instead of text (`text`
+      is then ""), or None.
 
   Raises:
     ValueError: for text that cannot be written (empty, unknown characters,
@@ -282,18 +284,29 @@ class WritingTask(composer.Task):
 
   @property
   def drawing(self):
-    """The `drawing.Drawing` written, or None for text."""
+    """The `drawing.Drawing` or recorded hand (`Handwriting`) written, or None for text."""
     return self._drawing
 
   def file_order_plan(self):
-    """A drawing's episode planned in its file's own stroke order; None for text.
+    """A drawing's episode planned in its file's own stroke order; None for text or a hand.
 
     Not written: the report compares its pen-up travel with the plan's
-    (the strokes as vpype ordered them). Planned once, when first asked.
+    (the strokes as vpype ordered them). Planned once, when first asked. A
+    recorded hand is written in its own order: it has no other.
     """
-    if self._drawing is not None and self._file_order_plan is None:
-      self._file_order_plan = self._plan_of(self._drawing.file_order)
+    file_order = getattr(self._drawing, "file_order", None)
+    if file_order is not None and self._file_order_plan is None:
+      self._file_order_plan = self._plan_of(file_order)
     return self._file_order_plan
+
+  @property
+  def replay_time_scale(self):
+    """How many times slower than recorded a hand is replayed (timing "recorded"), or None.
+
+    One factor K >= 1 for every stroke that has its times: the smallest that
+    keeps the arm within its limits (`recorded_timing`).
+    """
+    return recorded_timing.time_scale_of(self._planned.moves)
 
   @property
   def area(self):

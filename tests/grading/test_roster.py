@@ -103,6 +103,15 @@ def test_a_drawings_file_is_found_beside_the_roster_and_drawn_again_when_it_chan
   assert "svg_sha256" in before and "svg_sha256" not in bo.spec()
   drawing.write_text("<svg><circle r='1'/></svg>")
   assert roster.read(path)[0].spec() != before
+  # A recorded hand's file, the same way.
+  hand = tmp_path / "hand.inkml"
+  hand.write_text("<ink/>")
+  cara, dan = roster.read(_write(tmp_path, "id,task,inkml,timing\n"
+                                           "cara,plane_handwriting,hand.inkml,recorded\n"
+                                           "dan,sphere_handwriting,<ink/>,\n"))
+  assert cara.run_arguments() == ["--inkml", str(hand), "--timing", "recorded"]
+  assert (cara.text, dan.text) == ("hand.inkml", "an InkML recording")
+  assert "inkml_sha256" in cara.spec() and "inkml_sha256" not in dan.spec()
   # A text row's spec is as it was: no document, no digest of one.
   assert set(roster.read(_write(tmp_path, "id,task\na,plane_text\n"))[0].spec()) == {
       "task", "options", "policy", "policy_sha256", "rubric_sha256"}

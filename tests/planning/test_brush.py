@@ -9,6 +9,7 @@ import robowriter_dmc
 from robowriter_dmc import runner
 from robowriter_dmc.grading import checks
 from robowriter_dmc.planning import brush
+from robowriter_dmc.planning import surfaces
 
 
 @given(st.floats(-0.01, 0.02), st.floats(-0.01, 0.02))
@@ -56,6 +57,27 @@ def test_fast_straights_press_less_and_slow_turns_more():
   straight = profile.depths(_straight(0.04), np.full(len(corner), 0.03), 0.3)
   turn = len(leg) - 1
   assert depth[turn] > straight[turn] + 0.5 * profile.turn_m
+
+
+def test_a_recorded_force_presses_the_brush_and_a_stroke_without_one_is_nominal():
+  profile = brush.BrushProfile()
+  assert profile.pressed(np.array([0.0, 0.5, 1.0, 1.5])).tolist() == pytest.approx(
+      [profile.light_m, (profile.light_m + profile.heavy_m) / 2, profile.heavy_m,
+       profile.heavy_m])
+  assert brush.width_from_depth(profile.pressed(np.array([1.0])))[0] == brush.WIDTH_BELLY_M
+  plane = surfaces.Plane(0.1)
+  stroke = _straight() + [0.0, 0.3, 0.1]
+  position = np.concatenate([stroke, stroke + [0.05, 0.0, 0.0]])
+  velocity = np.tile([0.05, 0.0, 0.0], (len(position), 1))
+  pen_down = np.ones(len(position), bool)
+  pen_down[len(stroke) - 1:len(stroke) + 1] = False  # two strokes
+  force = np.concatenate([np.linspace(0.2, 0.9, len(stroke)), np.full(len(stroke), np.nan)])
+  pressed = brush.tick_depths(position, velocity, pen_down, plane, force=force)
+  nominal = brush.tick_depths(position, velocity, pen_down, plane)
+  first, second = slice(0, len(stroke) - 1), slice(len(stroke) + 1, None)
+  np.testing.assert_allclose(pressed[first], profile.pressed(force[first]))
+  np.testing.assert_array_equal(pressed[second], nominal[second])  # no force: Dun and Ti
+  assert not np.allclose(pressed[first], nominal[first])
 
 
 def test_a_brush_task_writes_thick_and_thin_from_the_depth_it_reached():

@@ -107,7 +107,7 @@ _LAUGHS = "".join(f'<!ENTITY l{i} "' + f"&l{i - 1};" * 10 + '">' for i in range(
 _USES = "".join(f'<g id="g{i}">' + f'<use href="#g{i - 1}"/>' * 10 + "</g>" for i in range(1, 6))
 _BAD = {
     "no such file": ("no/such.svg", {}, "no such file"),
-    "not a string": (b"<svg/>", {}, "svg takes a file's path or the SVG itself"),
+    "not a document": (42, {}, "svg takes a file's path or the SVG itself"),
     "not XML": ("<svg><g></svg>", {}, "not well-formed XML"),
     "not SVG": ("<html><body/></html>", {}, "XML but not SVG: its root element is <html>"),
     "empty": (f"<svg {_NS}/>", {}, "nothing to draw: it has no paths"),

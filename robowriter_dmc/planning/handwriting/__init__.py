@@ -25,7 +25,11 @@ SAMPLES = {
                     "force, tilt and the pen's moves in the air (BDALab, MIT licence)",
 }
 
-__all__ = ["FORCE_SCALES", "MAX_BYTES", "Recording", "SAMPLES", "Trace", "read", "sample_path"]
+# The sample the handwriting tasks write when given no InkML: the brief's own name.
+DEFAULT_SAMPLE = "li_ang"
+
+__all__ = ["DEFAULT_SAMPLE", "FORCE_SCALES", "MAX_BYTES", "Recording", "SAMPLES", "Trace", "read",
+           "sample_path"]
 
 
 def sample_path(name):

@@ -28,20 +28,19 @@ traces, which only trace views show.
 """
 
 import dataclasses
-import os
-import pathlib
 import xml.etree.ElementTree as ElementTree
 
 import defusedxml
 import defusedxml.ElementTree
 import numpy as np
 
+from robowriter_dmc import checked
 from robowriter_dmc.planning.handwriting import channels as channels_lib
 from robowriter_dmc.planning.handwriting import recording
 from robowriter_dmc.planning.handwriting import trace_text
 
-# The largest document read, bytes: a signature is a few kB, a page of notes well under 1 MB.
-MAX_BYTES = 4_000_000
+# The largest document read, bytes: every document a student hands in has the same cap.
+MAX_BYTES = checked.MAX_DOCUMENT_BYTES
 # traceGroups nest deeper than this only in a hostile file.
 _MAX_GROUP_DEPTH = 64
 _INKML = "http://www.w3.org/2003/InkML"
@@ -68,37 +67,6 @@ def _children(element, name):
 
 def _identifier(element):
   return element.get(_XML_ID) or element.get("id")
-
-
-def _document(source):
-  """The document's text or bytes, from a path or the document itself, no larger than MAX_BYTES."""
-  limit = f"the package reads InkML documents up to {MAX_BYTES / 1e6:g} MB"
-  if isinstance(source, bytes) or (isinstance(source, str)
-                                   and source.lstrip("\ufeff \t\r\n").startswith("<")):
-    size = len(source) if isinstance(source, bytes) or len(source) > MAX_BYTES else len(
-        source.encode("utf-8"))
-    if size > MAX_BYTES:
-      raise ValueError(f"the InkML document is {size / 1e6:.1f} MB or more; {limit}")
-    return source
-  if not isinstance(source, (str, os.PathLike)):
-    raise ValueError(f"inkml must be a path or the InkML document as a string, got "
-                     f"{type(source).__name__}")
-  path = pathlib.Path(source)
-  try:
-    size = path.stat().st_size
-    if not path.is_file():
-      raise ValueError(f"{path} is not a file; inkml must be an InkML file or document")
-    if size <= MAX_BYTES:
-      with open(path, "rb") as document:
-        data = document.read(MAX_BYTES + 1)  # the file may have grown since
-      size = max(size, len(data))
-  except OSError as error:
-    raise ValueError(f"no InkML file at {str(path)[:200]!r} ({error.strerror}); inkml must be "
-                     "the path of an InkML file, or the document itself, starting with '<'"
-                     ) from None
-  if size > MAX_BYTES:
-    raise ValueError(f"{path} is {size / 1e6:.1f} MB; {limit}")
-  return data
 
 
 def _parse(document):
@@ -350,11 +318,12 @@ def read(source):
 
   Raises:
     ValueError: naming what is wrong, for a missing file, a document over
-      `MAX_BYTES`, XML that is not well-formed or holds a DTD (entities),
+      `MAX_BYTES` (`checked.document`), XML that is not well-formed or holds a DTD (entities),
       anything the module docstring lists as refused, and any channel,
       value or trace format the package cannot read.
   """
-  root = _parse(_document(source))
+  document, words = checked.document("inkml", source, "InkML")
+  root = _parse(document)
   reader = _Reader(root)
   reader.walk(root)
-  return reader.recording()
+  return dataclasses.replace(reader.recording(), source=words)

@@ -75,6 +75,8 @@ class Recording:
       formats differ), or None if no trace has F.
     pen_up_traces: how many traces of type "penUp" (the pen moving in the
       air) were left out.
+    source: what it was read from, in words ("the InkML file 'x.inkml'",
+      "an InkML string").
   """
   traces: tuple
   channels: tuple
@@ -82,6 +84,7 @@ class Recording:
   units_declared: bool = True
   force_scale: str = None
   pen_up_traces: int = 0
+  source: str = "a recording"
 
   def __post_init__(self):
     object.__setattr__(self, "traces", tuple(self.traces))

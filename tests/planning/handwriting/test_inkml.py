@@ -304,8 +304,8 @@ BAD_INPUTS = [
     ("an unknown trace type", _ink(_trace("1 2", type="hover")), "has type 'hover'"),
     ("traceGroups 10000 deep", _ink("<traceGroup>" * 10_000, _trace("1 2"),
                                     "</traceGroup>" * 10_000), "nest more than 64 deep"),
-    ("a missing file", "/no/such/hand.inkml", "no InkML file at '/no/such/hand.inkml'"),
-    ("a number for the source", 42, "must be a path or the InkML document"),
+    ("a missing file", "/no/such/hand.inkml", "inkml='/no/such/hand.inkml': no such file"),
+    ("a number for the source", 42, "inkml takes a file's path or the InkML itself"),
 ]
 
 
@@ -317,7 +317,8 @@ def test_bad_and_hostile_input_is_a_value_error_naming_the_problem(what, documen
 
 
 def test_a_50_mb_document_is_refused_unparsed():
-  with pytest.raises(ValueError, match=r"is 50\.0 MB or more; the package reads InkML documents"):
+  with pytest.raises(ValueError, match=r"an InkML string is 50\.0 MB, more than a document "
+                                      r"handed in may be \(4 MB\)"):
     handwriting.read(_ink(_trace("1 2, " * 10_000_000)))
 
 
@@ -325,7 +326,8 @@ def test_a_file_over_the_limit_is_refused_unread(tmp_path):
   path = tmp_path / "huge.inkml"
   with open(path, "wb") as out:
     out.truncate(50_000_000)  # sparse: 50 MB that nothing has to read
-  with pytest.raises(ValueError, match=r"is 50\.0 MB; the package reads InkML documents up to 4"):
+  with pytest.raises(ValueError, match=r"huge.inkml' is 50\.0 MB, more than a document handed "
+                                      r"in may be \(4 MB\)"):
     handwriting.read(path)
   assert inkml.MAX_BYTES == handwriting.MAX_BYTES < 50_000_000
 
