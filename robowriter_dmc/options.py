@@ -15,6 +15,7 @@ or `float` (not a `bool`, not a string), finite and in its range.
 
 import dataclasses
 import math
+import os
 from typing import Optional
 
 from robowriter_dmc import checked
@@ -103,6 +104,8 @@ class Option:
     if self.kind == CHOICE:
       return checked.choice(self.name, value, self.choices)
     if self.kind == TEXT:
+      if self.document and isinstance(value, os.PathLike):  # a file's path as a Path
+        value = os.fspath(value)
       return checked.string(self.name, value, self.accepted)
     return value  # NUMBERS: checked with the surface it moves (`_surface_offset`)
 

@@ -14,6 +14,7 @@ from robowriter_dmc.control import policies
 from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
 from robowriter_dmc.planning import geometry
+from robowriter_dmc.planning import handwriting
 from tests import inkmls
 
 
@@ -123,6 +124,10 @@ def test_the_default_is_the_li_ang_sample_and_the_inkml_is_checked_before_anythi
   env = robowriter_dmc.load("plane_handwriting")
   assert env.task.drawing.recording.source.endswith("li_ang.inkml'")
   assert len(env.task.layout.strokes) == 8
+  # A file's path may be a Path, as `sample_path` gives it.
+  given = robowriter_dmc.load("plane_handwriting", task_kwargs=dict(
+      inkml=handwriting.sample_path("bdalab_loops")))
+  assert given.task.drawing.recording.source.endswith("bdalab_loops.inkml'")
   with pytest.raises(ValueError, match="has a DTD"):
     robowriter_dmc.load("plane_handwriting", task_kwargs=dict(
         inkml='<?xml version="1.0"?><!DOCTYPE ink [<!ENTITY a "aaaa">]><ink>&a;</ink>'))
