@@ -364,6 +364,8 @@ def inlined(kwargs):
   result = dict(kwargs)
   for name, value in kwargs.items():
     option = BY_NAME.get(name)
+    if option and option.document and isinstance(value, os.PathLike):
+      value = os.fspath(value)
     if option and option.document and isinstance(value, str) and (
         not checked.is_inline_document(value)):
       result[name] = checked.document(name, value)[0].decode("utf-8", "surrogateescape")

@@ -118,6 +118,9 @@ def test_a_documents_file_is_inlined_for_a_mirror_and_the_document_itself_kept(t
   kwargs = {"svg": str(drawing), "text": str(drawing), "height": 0.02}
   assert options.inlined(kwargs) == dict(kwargs, svg="<svg>é</svg>")  # text is no document
   assert options.inlined({"svg": "<svg/>"}) == {"svg": "<svg/>"}
+  hand = tmp_path / "hand.inkml"
+  hand.write_text("<ink/>")
+  assert options.inlined({"inkml": hand}) == {"inkml": "<ink/>"}  # a Path, as a path
   # Any encoding: the mirror reads the very bytes the grader read.
   drawing.write_bytes('<?xml version="1.0" encoding="latin-1"?><svg>é</svg>'.encode("latin-1"))
   mirrored = options.inlined(kwargs)["svg"]
