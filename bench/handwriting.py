@@ -33,10 +33,10 @@ steps, the recorded force at the tip's fraction along its stroke against
 the ink width the simulated brush left there, and that width against the
 width the force asks for (`brush.width_from_depth(BrushProfile().pressed(F))`).
 
-Speed: the runner's wall time per step over MuJoCo's own `mj_step` of the
-same model (10000 bare steps, the best of three, measured just after each
-episode), and the real-time factor against the runner's on plane_text; the
-best of two episodes each.
+Speed: the runner's wall time over MuJoCo's own `mj_step` of the same
+model for as many steps (bare, in C, just after each episode), and the
+real-time factor against the runner's on plane_text (the default text);
+each side the best of three.
 """
 
 import argparse
@@ -78,9 +78,8 @@ _ACCURACY = (*[(task_name, sample, kwargs) for sample in _SAMPLES for task_name 
                for kwargs in _SETTINGS],
              *[("plane_handwriting", sample, {"timing": "recorded", "height": 0.1})
                for sample in _SAMPLES])
-_SPEED_ROUNDS = 2
+_SPEED_ROUNDS = 3
 _GRID = np.linspace(0.0, 1.0, 201)  # fractions of a stroke's arc length
-_MJ_STEPS = 10_000
 
 
 @dataclasses.dataclass(frozen=True)
@@ -284,28 +283,31 @@ def _brush_width(task):
                     width_error_rms_mm=1e3 * float(np.sqrt(np.mean((width - asked)**2))))
 
 
-def _mj_step_s(env):
-  """MuJoCo's own step of the env's model from its start pose, best of three, s per step."""
+def _mj_step_wall_s(env, steps):
+  """MuJoCo's own `steps` steps of the env's model from its start pose, no Python between, s."""
   env.reset()
   model, data = env.physics.model.ptr, copy.copy(env.physics.data.ptr)
-  best = math.inf
-  for _ in range(3):
-    started = time.perf_counter()
-    mujoco.mj_step(model, data, nstep=_MJ_STEPS)
-    best = min(best, time.perf_counter() - started)
-  return best / _MJ_STEPS
+  started = time.perf_counter()
+  mujoco.mj_step(model, data, nstep=steps)
+  return time.perf_counter() - started
 
 
 def _speeds(cases):
-  """Speed rows: each (label, env) run `_SPEED_ROUNDS` times, each run beside its mj_step."""
-  rows = [dict(case=label, real_time_factor=0.0, over_mj_step=math.inf) for label, _ in cases]
+  """Speed rows: each (label, env) run `_SPEED_ROUNDS` times, each run beside its mj_step.
+
+  Each side keeps its best (shortest) wall time over the rounds: the same
+  treatment for both on a shared machine.
+  """
+  rows = [dict(case=label, wall_s=math.inf, mj_step_s=math.inf) for label, _ in cases]
   for _ in range(_SPEED_ROUNDS):
     for row, (_, env) in zip(rows, cases):
       run = runner.run_episode(env)
+      bare_s = _mj_step_wall_s(env, run.steps)
       row.update(simulated_s=run.simulated_s, steps=run.steps,
-                 real_time_factor=max(row["real_time_factor"], run.real_time_factor),
-                 over_mj_step=min(row["over_mj_step"], run.wall_s / run.steps / _mj_step_s(env)))
+                 wall_s=min(row["wall_s"], run.wall_s), mj_step_s=min(row["mj_step_s"], bare_s))
   for row in rows:
+    row.update(real_time_factor=row["simulated_s"] / row["wall_s"],
+               over_mj_step=row["wall_s"] / row["mj_step_s"])
     row["over_text"] = row["real_time_factor"] / rows[0]["real_time_factor"]
   return rows
 
@@ -395,7 +397,7 @@ _BRUSH_COLUMNS = (
 _SPEED_COLUMNS = (
     ("case", "case", "{}"), ("simulated_s", "simulated s", "{:.1f}"),
     ("real_time_factor", "x real time", "{:.1f}"), ("over_text", "/ plane_text's", "{:.2f}"),
-    ("over_mj_step", "step / bare mj_step", "{:.2f}"))
+    ("over_mj_step", "runner / bare mj_step", "{:.2f}"))
 
 
 def main():
