@@ -1,4 +1,4 @@
-"""Fuzzing: random texts and drawings, random task_kwargs and random actions at every task.
+"""Fuzzing: random texts, drawings and hands, random task_kwargs and random actions at every task.
 
 The only outcomes allowed: a `ValueError` (the documented answer to bad input,
 at `load` or at `step`), or an episode that runs to its end (finished,
@@ -11,6 +11,7 @@ import numpy as np
 
 import robowriter_dmc
 from robowriter_dmc.control import policies
+from tests import inkmls
 from tests import svgs
 
 _JUNK = st.one_of(st.none(), st.booleans(), st.integers(-10, 10),
@@ -34,8 +35,13 @@ _TEXT = st.one_of(_WRITABLE, _WRITABLE, _WRITABLE, st.text(max_size=4))
 # A drawing: mostly a small one, sometimes junk or an SVG with nothing to draw.
 _SVG = st.one_of(st.just(svgs.TINY), st.just(svgs.TINY), st.text(max_size=5),
                  st.text(max_size=5).map(lambda junk: f"<svg>{junk}</svg>"))
-_LETTER_TASKS = tuple(t for t in robowriter_dmc.ALL_TASKS if not t.endswith("_drawing"))
+# A recorded hand: mostly two short lines, sometimes junk or InkML with nothing to write.
+_INKML = st.one_of(st.just(inkmls.TWO_LINES), st.just(inkmls.TWO_LINES), st.text(max_size=5),
+                   st.text(max_size=5).map(lambda junk: f"<ink>{junk}</ink>"))
 _DRAWING_TASKS = tuple(t for t in robowriter_dmc.ALL_TASKS if t.endswith("_drawing"))
+_HAND_TASKS = tuple(t for t in robowriter_dmc.ALL_TASKS if t.endswith("_handwriting"))
+_LETTER_TASKS = tuple(t for t in robowriter_dmc.ALL_TASKS
+                      if t not in _DRAWING_TASKS + _HAND_TASKS)
 _ACTION = st.one_of(
     st.lists(st.floats(-10, 10), min_size=6, max_size=6).map(np.array),
     st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=6, max_size=6)
@@ -52,11 +58,14 @@ def _task_kwargs(draw, tasks):
     kwargs["text"] = draw(_TEXT)
   elif task.endswith("_drawing"):
     kwargs["svg"] = draw(_SVG)
+  elif task.endswith("_handwriting"):
+    kwargs.update(inkml=draw(_INKML), timing=draw(st.sampled_from(["blended", "recorded"])))
   else:
     kwargs.update(name=draw(_TEXT), pinyin=draw(_TEXT), student_id=draw(_TEXT))
   kwargs["controller"] = draw(_SETTINGS["controller"])  # both modes, every run
   keys = sorted(k for k in _SETTINGS if (task.startswith("sphere") or k not in ("radius", "convex"))
-                and not (task.endswith("_drawing") and k in ("font", "wrap")))  # letters' only
+                and not (task in _DRAWING_TASKS + _HAND_TASKS and k in ("font", "wrap"))
+                and not (task in _HAND_TASKS and k == "timing"))  # letters' only; drawn above
   for key in draw(st.sets(st.sampled_from(keys), max_size=4)):
     junk = draw(st.integers(0, 3)) == 0
     kwargs[key] = draw(_JUNK if junk else _SETTINGS[key])
@@ -77,6 +86,13 @@ def test_any_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, act
 @hypothesis.settings(max_examples=15, **_FUZZ)  # fewer: the bad SVGs themselves are test_svg's
 @hypothesis.given(_task_kwargs(_DRAWING_TASKS), st.lists(_ACTION, max_size=30))
 def test_any_drawing_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, actions):
+  _load_and_run(*task_and_kwargs, actions)
+
+
+@hypothesis.seed(20261222)
+@hypothesis.settings(max_examples=8, **_FUZZ)  # fewer: the bad InkML itself is test_inkml's
+@hypothesis.given(_task_kwargs(_HAND_TASKS), st.lists(_ACTION, max_size=30))
+def test_any_hand_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, actions):
   _load_and_run(*task_and_kwargs, actions)
 
 

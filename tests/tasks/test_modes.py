@@ -19,10 +19,12 @@ from robowriter_dmc import runner
 from robowriter_dmc.control import policies
 from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
+from tests import inkmls
 from tests import svgs
 
 _TEXT = {"plane_text": "Hi UR5e", "sphere_text": "Hi UR5e"}  # the *_name tasks: the fixed content
 _DRAWING = dict(svg=svgs.TINY, height=svgs.TINY_HEIGHT_M)  # the *_drawing tasks: a small one
+_HAND = dict(inkml=inkmls.TWO_LINES, height=inkmls.TWO_LINES_HEIGHT_M)  # *_handwriting: two lines
 _MODES = {
     "brush": dict(pen="brush"),
     "contact": dict(contact=True),
@@ -44,6 +46,8 @@ def _finished(task_name, mode):
     kwargs["text"] = _TEXT[task_name]
   if task_name.endswith("_drawing"):
     kwargs.update(_DRAWING)
+  if task_name.endswith("_handwriting"):
+    kwargs.update(_HAND)
   if mode == "jitter_contact" and task_name.startswith("plane"):
     kwargs["locate"] = "camera"
   if mode == "offset" and task_name.startswith("sphere"):
