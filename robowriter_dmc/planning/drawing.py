@@ -21,8 +21,6 @@ import dataclasses
 import logging
 
 import numpy as np
-import vpype
-import vpype_cli
 
 from robowriter_dmc.planning import layout as layout_lib
 
@@ -140,6 +138,7 @@ def place(polylines, area=None, height_m=None, width_m=None):
 
 
 def _collection(polylines):
+  import vpype  # here, not at the top: placing a recorded hand needs `fit`, not vpype (0.2 s)
   return vpype.LineCollection([p[:, 0] + 1j * p[:, 1] for p in polylines])
 
 
@@ -152,6 +151,8 @@ def ordered(polylines, tolerance_m=TOLERANCE_M):
   Returns:
     The (N, 2) polylines in the order to draw them.
   """
+  import vpype
+  import vpype_cli
   document = vpype.Document(_collection(polylines))
   # vpype's command line sets the root logger's level as it starts, and reloop draws from
   # numpy's global generator: both are put back as they were.
