@@ -40,7 +40,8 @@ student-notebooks: setup
 	$(BIN)/python -m robowriter_dmc.exercises.student notebooks out/student
 
 # The benchmarks (not timed tests): bench-only packages, then the tables of
-# docs/motion.md, docs/control.md, docs/contact.md, docs/fonts.md and README.md.
+# docs/motion.md, docs/control.md, docs/contact.md, docs/fonts.md, docs/drawings.md,
+# docs/handwriting.md and README.md.
 bench: setup
 	$(BIN)/pip install --quiet --disable-pip-version-check -r bench/environment.txt
 	$(BIN)/python bench/tasks.py
@@ -52,6 +53,9 @@ bench: setup
 	$(BIN)/python bench/export.py
 	$(BIN)/python bench/physical.py
 	$(BIN)/python bench/names_ocr.py
+	$(BIN)/python bench/drawings.py
+	$(BIN)/python bench/inkml_read.py
+	$(BIN)/python bench/handwriting.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis .ruff_cache

@@ -36,6 +36,7 @@ from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
 from robowriter_dmc.planning import drawing
 from robowriter_dmc.planning import svg
+from robowriter_dmc.tasks import plan_cache
 
 _ACCURACY = (("plane_drawing", {}), ("plane_drawing", {"controller": "external"}),
              ("sphere_drawing", {}), ("sphere_drawing", {"convex": True}),
@@ -54,6 +55,7 @@ _TRAVEL = (("plane_drawing", {"svg": svg.NIGHT_SKY_PATH}),
 
 
 def _accuracy_row(task_name, kwargs):
+  plan_cache.clear()  # a first load's time, planning included (a second reuses the plan)
   started = time.perf_counter()
   env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
   load_s = time.perf_counter() - started
@@ -67,6 +69,7 @@ def _accuracy_row(task_name, kwargs):
 
 
 def _travel_row(task_name, kwargs):
+  plan_cache.clear()
   started = time.perf_counter()
   env = robowriter_dmc.load(task_name, task_kwargs=kwargs)
   load_s = time.perf_counter() - started

@@ -273,6 +273,10 @@ def _run(args):
   except runner.PolicyFault as fault:  # before the episode: no files are written
     print(f"robowriter: the policy did not start: {fault}", file=sys.stderr)
     return 2
+  finally:
+    # Its renderers' GL contexts freed here, on this thread: left to the garbage collector,
+    # they may be freed on another thread (a page server's), where EGL refuses them.
+    env.close()
   figures, grade, run = result.report.figures, result.report.grade, result.run
   print(f"{args.task}: wrote {', '.join(result.files)}")
   print(f"  simulated {figures.simulated_time_s:.1f} s in {run.wall_s:.1f} s wall; pen down: "

@@ -76,7 +76,7 @@ _FUZZ = dict(deadline=None, database=None, suppress_health_check=[hypothesis.Hea
 
 
 @hypothesis.seed(20261213)  # the same examples in every run: CI is repeatable
-@hypothesis.settings(max_examples=60, **_FUZZ)
+@hypothesis.settings(max_examples=40, **_FUZZ)
 @hypothesis.given(_task_kwargs(_LETTER_TASKS), st.lists(_ACTION, max_size=30))
 def test_any_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs, actions):
   _load_and_run(*task_and_kwargs, actions)

@@ -41,6 +41,7 @@ from robowriter_dmc.tasks import actions
 from robowriter_dmc.tasks import faults as faults_lib
 from robowriter_dmc.tasks import ink as ink_lib
 from robowriter_dmc.tasks import placement as placement_lib
+from robowriter_dmc.tasks import plan_cache
 from robowriter_dmc.tasks import plan_clock
 
 CONTROL_TIMESTEP_S = 0.002  # the UR controller's 500 Hz
@@ -112,6 +113,7 @@ class WritingTask(composer.Task):
     # Building it here reports unreachable text before any episode runs.
     scratch = mjcf.Physics.from_mjcf_model(self._arena.mjcf_model)
     self._kinematics = pen_kinematics.PenKinematics(scratch, self._arm.joints, self._pen.tip_site)
+    self._model_digest = plan_cache.model_digest(scratch.model.ptr)
     self._planned = self._plan_of(self._layout)
     self._plan = self._planned  # this episode's: carried to where the sheet was found
     self._located = None
@@ -488,8 +490,11 @@ class WritingTask(composer.Task):
 
   def _plan_of(self, layout):
     """The episode's `plan.Plan` that writes `layout` where the surface is planned."""
-    return episode.plan_episode(layout, self._surface, self._axis_mode, self._timing,
-                                self._kinematics.at, lift_m=LIFT_M, clock_s=CONTROL_TIMESTEP_S)
+    key = (plan_cache.strokes_digest(layout), self._model_digest, self._surface,
+           self._axis_mode, self._timing, LIFT_M, CONTROL_TIMESTEP_S)
+    return plan_cache.planned(key, lambda: episode.plan_episode(
+        layout, self._surface, self._axis_mode, self._timing, self._kinematics.at,
+        lift_m=LIFT_M, clock_s=CONTROL_TIMESTEP_S))
 
   def _pen_axis(self, target):
     """The pen axis wanted at a target: down, or into the surface along its normal."""
