@@ -1,13 +1,28 @@
 """Writing surfaces: where a point of the flat layout lands in space.
 
 Text is laid out in the writing area's plane, then projected onto a surface
-along a direction (`projection.Projection`): straight down by default, the
-course brief's orthographic projection. Each surface maps layout points onto
-itself, gives its normal on the pen's side, and measures how far a point is
-above it. docs/surfaces.md gives the formulas and their bounds.
+along a direction (`Projection`): straight down by default, the course
+brief's orthographic projection. Each surface maps layout points onto itself
+(`project`, `project_point`), gives its normal on the pen's side (`normal`,
+`normal_at`) and measures how far a point is above it (`signed_distance`).
+docs/surfaces.md gives the formulas and their bounds.
 """
 
+from robowriter_dmc.planning.surfaces.cylinder import Cylinder
+from robowriter_dmc.planning.surfaces.measures import chord_sag_m
+from robowriter_dmc.planning.surfaces.measures import MAX_NORMAL_TURN_DEG_PER_MM
+from robowriter_dmc.planning.surfaces.measures import normal_turn_deg_per_mm
+from robowriter_dmc.planning.surfaces.measures import writable_region
+from robowriter_dmc.planning.surfaces.mesh import load_mesh
+from robowriter_dmc.planning.surfaces.mesh import MAX_MESH_BYTES
+from robowriter_dmc.planning.surfaces.mesh import MAX_MESH_FACES
+from robowriter_dmc.planning.surfaces.mesh import MeshSurface
 from robowriter_dmc.planning.surfaces.plane import Plane
+from robowriter_dmc.planning.surfaces.projection import DOWN
+from robowriter_dmc.planning.surfaces.projection import MAX_STEEPNESS_DEG
+from robowriter_dmc.planning.surfaces.projection import Projection
 from robowriter_dmc.planning.surfaces.sphere import Sphere
 
-__all__ = ["Plane", "Sphere"]
+__all__ = ["Cylinder", "DOWN", "MAX_MESH_BYTES", "MAX_MESH_FACES", "MAX_NORMAL_TURN_DEG_PER_MM",
+           "MAX_STEEPNESS_DEG", "MeshSurface", "Plane", "Projection", "Sphere", "chord_sag_m",
+           "load_mesh", "normal_turn_deg_per_mm", "writable_region"]
