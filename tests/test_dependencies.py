@@ -22,6 +22,7 @@ _PYPROJECT = tomllib.loads((_ROOT / "pyproject.toml").read_text(encoding="utf-8"
 _USED_WITHOUT_IMPORT = {
     "imageio-ffmpeg": "imageio's ffmpeg plugin writes the MP4s with the ffmpeg in its wheel",
     "dask": "`robowriter batch --dask` runs the rows on a Dask cluster; distributed is its client",
+    "rtree": "trimesh's ray and closest-point queries on a mesh surface build its R-tree",
 }
 _IMPORT_ERRORS = {"ImportError", "ModuleNotFoundError"}
 
