@@ -9,16 +9,24 @@ there. For a point p:
 1. its layout point (u, v) (three dot products), and S, N bilinear there;
 2. the distance to the tangent plane there, s = (p - S) . N (which is
    (t_S - t_p) cos(angle) along the ray, the first-order estimate);
-3. once more at the foot q = p - s N: the layout point of q, S' and N'
-   there, and s' = (p - S') . N'.
+3. again at the foot q = p - s N: the layout point of q, S' and N'
+   there, and s' = (p - S') . N', until s settles (once near the surface).
 
-Error, against trimesh's exact distance to the faces: the bilinear S lies
-off the faceted surface by at most a chord's sag across a grid cell, about
-(h / cos(angle))^2 kappa / 8 (`measures.chord_sag_m`), plus the faceting the
-grid averages out; the tangent plane at S' leaves second order in the gap
-between S' and the true foot, which step 3 makes small. docs/surfaces.md
-gives the measured error (under 10 um within 5 mm of a 4 cm cylinder's mesh,
-at the default grid).
+Error, against trimesh's exact distance to the faces, for points near the
+surface (within a few cm on the pen's side; farther, the foot may fall off
+the field and the exact query answers):
+
+    |error| <= h delta / (4 cos(angle)) + (h / cos(angle))^2 kappa / 8
+
+The first term: t along the ray is piecewise linear over the facets, and its
+slope jumps by about delta / cos(angle)^2 at an edge where faces meet at
+delta; bilinear interpolation rounds that kink by up to a quarter of it over
+a cell, times cos(angle) across the surface. The second: the chord's sag
+across a cell on the slope (`measures.chord_sag_m`). On the 64-sided 4 cm
+bottle at the default grid (0.78 mm), with angle up to 60 degrees: a bound
+of 39 um, 33 um measured (docs/surfaces.md); the field's surface is then
+the smooth one's, nearer the true bottle than the facets are. A finer field
+over the text's bounds (`field_bounds`, `field_step_m`) tightens it as h.
 """
 
 import dataclasses
@@ -28,6 +36,10 @@ import numpy as np
 
 # The default grid: the longer side of the field's bounds over this many cells.
 DEFAULT_CELLS = 256
+# Step 3 repeated until the distance moves less than this, at most so often: near
+# the surface once is enough; far from it (a hop's 5 cm) the foot takes a few.
+_CONVERGED_M = 1e-7
+_REFINEMENTS = 5
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -99,13 +111,16 @@ class Field:
     row = self._at(*self._layout(x, y, z))
     if row is None:
       return None
-    sx, sy, sz, nx, ny, nz = row
-    s = (x - sx) * nx + (y - sy) * ny + (z - sz) * nz
-    row = self._at(*self._layout(x - s * nx, y - s * ny, z - s * nz))
-    if row is None:
-      return None
-    sx, sy, sz, nx, ny, nz = row
-    return (x - sx) * nx + (y - sy) * ny + (z - sz) * nz, row
+    s = math.inf
+    for _ in range(_REFINEMENTS):
+      sx, sy, sz, nx, ny, nz = row
+      previous, s = s, (x - sx) * nx + (y - sy) * ny + (z - sz) * nz
+      if abs(s - previous) < _CONVERGED_M:
+        break
+      row = self._at(*self._layout(x - s * nx, y - s * ny, z - s * nz))
+      if row is None:
+        return None
+    return s, row
 
   def signed_distance(self, point):
     """Metres from the surface of one (3,) point, positive on the pen's side; None off the field."""

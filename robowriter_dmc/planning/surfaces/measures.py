@@ -49,7 +49,7 @@ def normal_turn_deg_per_mm(normals, points):
   return np.degrees(np.arccos(cosine)) / np.maximum(length_mm, 1e-12)
 
 
-def _largest_rectangle(mask):
+def largest_rectangle(mask):
   """(i0, j0, i1, j1), inclusive, of the largest all-true rectangle of a 2-D bool mask, or None.
 
   The histogram method: row by row, each column's run of trues above, and the
@@ -94,7 +94,7 @@ def writable_region(surface, bounds, step_m):
     angles = surface.projection.steepness_rad(np.nan_to_num(normals, nan=0.0))
   writable = ~np.isnan(normals[:, 0]) & (angles <= math.radians(
       projection_lib.MAX_STEEPNESS_DEG))
-  rectangle = _largest_rectangle(writable.reshape(uu.shape))
+  rectangle = largest_rectangle(writable.reshape(uu.shape))
   if rectangle is None:
     raise ValueError(f"no part of the surface in layout {tuple(bounds)} faces the pen within "
                      f"{projection_lib.MAX_STEEPNESS_DEG:g} degrees")
