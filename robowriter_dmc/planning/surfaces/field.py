@@ -24,9 +24,8 @@ delta; bilinear interpolation rounds that kink by up to a quarter of it over
 a cell, times cos(angle) across the surface. The second: the chord's sag
 across a cell on the slope (`measures.chord_sag_m`). On the 64-sided 4 cm
 bottle at the default grid (0.78 mm), with angle up to 60 degrees: a bound
-of 39 um, 33 um measured (docs/surfaces.md); the field's surface is then
-the smooth one's, nearer the true bottle than the facets are. A finer field
-over the text's bounds (`field_bounds`, `field_step_m`) tightens it as h.
+of 46 um (38 + 8), 25-33 um measured (docs/surfaces.md). A finer field over
+the text's bounds (`field_bounds`, `field_step_m`) tightens it as h.
 """
 
 import dataclasses
