@@ -30,10 +30,10 @@ demo: setup
 
 # The lint first (seconds; its rules in pyproject.toml), then two workers (CI's two cores), a
 # test file or notebook to each at a time: a file's tests share its fixtures and displays, and
-# a notebook's cells run in order.
+# a notebook's cells run in order. The 25 slowest tests are listed at the end: what CI's time goes to.
 test: setup
 	$(BIN)/ruff check robowriter_dmc tests bench examples
-	$(BIN)/python -m pytest -n 2 --dist loadfile tests notebooks --nbval-lax -p no:cacheprovider
+	$(BIN)/python -m pytest -n 2 --dist loadfile tests notebooks --nbval-lax -p no:cacheprovider --durations=25
 
 # The notebooks as students get them: solutions and outputs cleared (nbgrader's ClearSolutions).
 student-notebooks: setup
