@@ -26,7 +26,8 @@ _NAMES = {"text": NAMES_TEXT, "time_limit": 600.0}
 _CASES = (("plane_name", {}, ""), ("plane_text", {}, ""), ("sphere_name", {}, ""),
           ("sphere_text", {}, ""), ("sphere_text", {"convex": True}, "_convex"),
           ("plane_text", _LONG, "_long_mixed"), ("sphere_text", _LONG, "_long_mixed"),
-          ("plane_text", _NAMES, "_names"), ("sphere_drawing", {}, ""))
+          ("plane_text", _NAMES, "_names"), ("sphere_drawing", {}, ""),
+          ("plane_text", {"surface": "cylinder"}, "_bottle"))
 
 
 def main():
@@ -39,6 +40,10 @@ def main():
     stem = os.path.join(_OUT, task_name + suffix)
     files.save_image(render.render_task(env, "overview", 800, 600), stem + "_overview.png")
     files.save_image(render.render_task(env, "top_down", 800, 600), stem + "_top_down.png")
+    model = env.physics.model
+    for camera in (model.id2name(i, "camera") for i in range(model.ncam)):
+      if camera.endswith("/close_up"):  # a prop's own: the bottle's label
+        files.save_image(render.render_task(env, camera, 800, 600), stem + "_close_up.png")
     paper.plot(env.task, stem + "_paper.png")
     figures = report.evaluate(env.task, wall)
     print(f"{os.path.basename(stem)}: {figures.simulated_time_s:.1f} s simulated, "

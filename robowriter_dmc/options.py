@@ -151,7 +151,19 @@ class Option:
     return f"{self.name} ({takes}{default}): {self.help}"
 
 
-_RADIUS_RANGE_M = (0.85, 100.0)  # at least the arm's reach, so the area fits on it; a near-plane
+# The surfaces, and what each takes besides the plane's nothing: its options' defaults (by
+# `TaskSettings` field) and its radii, m.
+CYLINDER = "cylinder"
+SURFACES = (PLANE, SPHERE, CYLINDER)
+SURFACE_DEFAULTS = {
+    SPHERE: dict(radius_m=1.3, convex=False),
+    # A bottle lying across the desk, its label 20 cm long.
+    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=0.2),
+}
+RADIUS_RANGES_M = {
+    SPHERE: (0.85, 100.0),  # at least the arm's reach, so the area fits on it; a near-plane
+    CYLINDER: (0.02, 0.5),  # a test tube's 2 cm (a 1.7 cm band to write in) to a drum's
+}
 _PEN_FORCE_RANGE_N = (0.2, 1.8)  # the sprung nib's travel holds up to 2 N
 
 OPTIONS = (
@@ -171,10 +183,22 @@ OPTIONS = (
            accepted="an InkML file's path or the InkML itself", tasks=(HANDWRITING,),
            document=True),
     # On what.
-    Option("radius", NUMBER, "the sphere's radius", 1.3, *_RADIUS_RANGE_M, unit="m",
-           tasks=(SPHERE,), field="radius_m"),
-    Option("convex", FLAG, "write on the outside of a ball instead of inside a bowl", False,
-           tasks=(SPHERE,)),
+    Option("surface", CHOICE, "what is written on: the desk's sheet, a sphere (a bowl, or a "
+           "ball with convex), or a cylinder's label (a bottle lying on the desk; axis, length) "
+           "(default: the task's own, plane or sphere)", choices=SURFACES),
+    Option("radius", NUMBER, "the sphere's or the cylinder's radius (default "
+           f"{SURFACE_DEFAULTS[SPHERE]['radius_m']} m, at least {RADIUS_RANGES_M[SPHERE][0]}; "
+           f"a cylinder's {SURFACE_DEFAULTS[CYLINDER]['radius_m']} m, "
+           f"{RADIUS_RANGES_M[CYLINDER][0]} to {RADIUS_RANGES_M[CYLINDER][1]})", None,
+           min(low for low, _ in RADIUS_RANGES_M.values()),
+           max(high for _, high in RADIUS_RANGES_M.values()), unit="m", field="radius_m"),
+    Option("convex", FLAG, "write on the outside (a ball, a bottle) or the inside (a bowl, a "
+           "tube) (default: a sphere's inside, a cylinder's outside)"),
+    Option("axis", CHOICE, "the cylinder's axis: lying along 'x' (across the desk) or 'y' "
+           f"(default {SURFACE_DEFAULTS[CYLINDER]['axis']!r})", choices=("x", "y")),
+    Option("length", NUMBER, "the cylinder's written length along its axis: its label "
+           f"(default {SURFACE_DEFAULTS[CYLINDER]['length_m']} m)", None, 0.02, 0.9, unit="m",
+           field="length_m"),
     # How.
     Option("controller", CHOICE, "'builtin': the built-in controller writes and the action "
            "offsets its joint targets; 'external': the action is the joint velocities",
@@ -233,7 +257,7 @@ BY_NAME = {option.name: option for option in OPTIONS}
 class TaskSettings:
   """One task's options, each checked: what `check` makes of its keyword arguments.
 
-  An option the task does not take is None (the plane tasks' `radius_m`).
+  An option the task does not take is None (the plane's `radius_m`).
   The defaults are `OPTIONS`'s; see there, and `help_text`, for each.
 
   Attributes:
@@ -242,7 +266,11 @@ class TaskSettings:
     svg: the *_drawing tasks' SVG: a file's path, or the SVG itself.
     inkml: the *_handwriting tasks' InkML: a file's path, or the InkML
       itself.
-    radius_m, convex: the sphere tasks' sphere.
+    surface: what is written on, one of `SURFACES` (the task's own if not
+      given).
+    radius_m, convex: the sphere's or the cylinder's (their defaults filled
+      in); None on the plane.
+    axis, length_m: the cylinder's; None on another surface.
     controller, timing, pen, font, height_m, width_m, wrap, damping: how it
       is written.
     timing_params: the timing policy's parameters that were given, by
@@ -257,8 +285,11 @@ class TaskSettings:
   student_id: Optional[str]
   svg: Optional[str]
   inkml: Optional[str]
+  surface: str
   radius_m: Optional[float]
   convex: Optional[bool]
+  axis: Optional[str]
+  length_m: Optional[float]
   controller: str
   timing: str
   pen: str
@@ -301,8 +332,11 @@ def check(task_name, task_tags, kwargs):
   # None is a value like any other, except for the options whose default it is.
   given = {o.name: o.check(kwargs[o.name]) for o in taken
            if o.name in kwargs and not (kwargs[o.name] is None and o.default is None)}
+  surface = given.get("surface", SPHERE if SPHERE in task_tags else PLANE)
+  given["surface"] = surface
+  _check_surface(given, surface)
   if "surface_offset" in given:
-    given["surface_offset"] = _surface_offset(given["surface_offset"], SPHERE in task_tags)
+    given["surface_offset"] = _surface_offset(given["surface_offset"], surface == SPHERE)
   if given.get("timing") == "recorded" and HANDWRITING not in task_tags:
     raise ValueError(f"timing='recorded' replays a recorded hand's pace: only the handwriting "
                      f"tasks take it; {task_name} takes timing "
@@ -310,8 +344,27 @@ def check(task_name, task_tags, kwargs):
   _check_together(given)
   fields = {o.field or o.name: None for o in OPTIONS if not o.timing}
   fields.update({o.field or o.name: given.get(o.name, o.default) for o in taken if not o.timing})
+  for field, default in SURFACE_DEFAULTS.get(surface, {}).items():
+    if fields[field] is None:
+      fields[field] = default
   fields["timing_params"] = {o.name: given[o.name] for o in taken if o.timing and o.name in given}
   return TaskSettings(**fields)
+
+
+def _check_surface(given, surface):
+  """An option of another surface than `surface`, or a radius out of its range: a ValueError."""
+  for option in OPTIONS:
+    owners = [kind for kind, defaults in SURFACE_DEFAULTS.items()
+              if (option.field or option.name) in defaults]
+    if option.name in given and owners and surface not in owners:
+      raise ValueError(f"{option.name} is an option of the {' and the '.join(owners)} surface, "
+                       f"and the surface is {surface!r}: pass surface={owners[-1]!r} with it")
+  if "radius" in given:
+    low, high = RADIUS_RANGES_M[surface]
+    checked.real(f"a {surface}'s radius", given["radius"], low, high, unit="m")
+  if given.get("locate") and surface != PLANE:
+    raise ValueError(f"locate='camera' finds the desk's sheet: it takes surface='plane', "
+                     f"not {surface!r}")
 
 
 def _check_together(given):

@@ -23,6 +23,7 @@ from robowriter_dmc import checked
 from robowriter_dmc import dm_control_compat
 from robowriter_dmc import options
 from robowriter_dmc.entities import arena as arena_lib
+from robowriter_dmc.entities import bottle
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
@@ -137,41 +138,58 @@ def _checked_environment_kwargs(environment_kwargs):
 
 
 class _Surface(typing.NamedTuple):
-  """What a surface family's factory makes: the surface, the prop that carries it, its jitter."""
-  surface: object  # a `surfaces.Plane` or `surfaces.Sphere`
+  """What a surface's factory makes: the surface, the prop that carries it, its jitter, its area."""
+  surface: object  # a `surfaces.Plane`, `surfaces.Sphere` or `surfaces.Cylinder`
   prop: object  # an `entities.surface_prop.SurfaceProp`
   jitter_bounds: tuple  # `surface_jitter`'s bounds (dx, dy, dz, yaw, dr), m and rad
+  area: layout_lib.WritingArea  # where the ink goes, on the layout plane
 
 
-def _desk(area, settings):
-  """The plane tasks' surface, and the desk with its sheet whose top face it is."""
+def _desk(settings):
+  """The plane: the desk with its sheet, whose top face it is."""
+  area = layout_lib.WritingArea()
   surface = surfaces.Plane(_WRITE_HEIGHT_M)
   return _Surface(surface, table.Table(surface.height_m, _sheet_bounds(area),
-                                       contact=settings.contact), offset_lib.PLANE_JITTER)
+                                       contact=settings.contact), offset_lib.PLANE_JITTER, area)
 
 
-def _sphere_cap(area, settings):
-  """The sphere tasks' sphere through the area's centre, and the cap that carries it."""
+def _sphere_cap(settings):
+  """The sphere through the writing area's centre, and the cap that carries it."""
+  area = layout_lib.WritingArea()
   surface = surfaces.Sphere.through((*area.centre, _WRITE_HEIGHT_M), radius_m=settings.radius_m,
                                     convex=settings.convex)
   return _Surface(surface, sphere_cap.SphereCap(surface, _sheet_bounds(area),
                                                 contact=settings.contact),
-                  offset_lib.SPHERE_JITTER)
+                  offset_lib.SPHERE_JITTER, area)
+
+
+def _bottle(settings):
+  """The cylinder lying on the desk at the writing area's centre, and its label's area."""
+  centre = layout_lib.WritingArea().centre
+  surface = bottle.resting_on(_WRITE_HEIGHT_M, centre, radius_m=settings.radius_m,
+                              axis=settings.axis, length_m=settings.length_m,
+                              convex=settings.convex)
+  area = bottle.label_area(surface, settings.pen)
+  return _Surface(surface, bottle.Bottle(surface, bottle.label_bounds(area), _WRITE_HEIGHT_M,
+                                         contact=settings.contact),
+                  offset_lib.CYLINDER_JITTER, area)
+
+
+_SURFACE_PARTS = {options.PLANE: _desk, options.SPHERE: _sphere_cap, options.CYLINDER: _bottle}
 
 
 def _tags(task_name):
   return tuple(tag for tag in SUITE.tags() if task_name in SUITE.tagged(tag))
 
 
-def _writing(task_name, make_surface, content_of, random, time_limit, environment_kwargs,
-             task_options):
+def _writing(task_name, content_of, random, time_limit, environment_kwargs, task_options):
   """A task's environment: its options checked, its parts made and handed to the task."""
   random = checked.seed(random)
   environment_kwargs = _checked_environment_kwargs(environment_kwargs)
   settings = options.check(task_name, _tags(task_name), task_options)
-  area = layout_lib.WritingArea()
+  surface = _SURFACE_PARTS[settings.surface](settings)
+  area = surface.area
   text, drawing = content_of(settings, area)
-  surface = make_surface(area, settings)
   task = writing.WritingTask(text, surface.surface, settings, area=area,
                              arena=arena_lib.WritingArena(), arm=ur5e_entity.UR5e(),
                              prop=surface.prop, tool=_writing_tool(settings),
@@ -182,56 +200,56 @@ def _writing(task_name, make_surface, content_of, random, time_limit, environmen
 @SUITE.add(options.PLANE, options.NAME, _NO_REWARD_VIZ)
 def plane_name(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """The fixed content (Chinese name, pinyin, student ID) on the table."""
-  return _writing("plane_name", _desk, _name_text, random, time_limit, environment_kwargs,
+  return _writing("plane_name", _name_text, random, time_limit, environment_kwargs,
                   task_options)
 
 
 @SUITE.add(options.PLANE, options.TEXT_TASKS, _NO_REWARD_VIZ)
 def plane_text(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """Any text on the table."""
-  return _writing("plane_text", _desk, _text, random, time_limit, environment_kwargs,
+  return _writing("plane_text", _text, random, time_limit, environment_kwargs,
                   task_options)
 
 
 @SUITE.add(options.SPHERE, options.NAME, _NO_REWARD_VIZ)
 def sphere_name(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """The fixed content on a sphere (the inside of a bowl, or a ball with `convex=True`)."""
-  return _writing("sphere_name", _sphere_cap, _name_text, random, time_limit,
+  return _writing("sphere_name", _name_text, random, time_limit,
                   environment_kwargs, task_options)
 
 
 @SUITE.add(options.SPHERE, options.TEXT_TASKS, _NO_REWARD_VIZ)
 def sphere_text(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """Any text on a sphere."""
-  return _writing("sphere_text", _sphere_cap, _text, random, time_limit, environment_kwargs,
+  return _writing("sphere_text", _text, random, time_limit, environment_kwargs,
                   task_options)
 
 
 @SUITE.add(options.PLANE, options.DRAWING, _NO_REWARD_VIZ)
 def plane_drawing(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """A drawing (SVG) on the table."""
-  return _writing("plane_drawing", _desk, _drawing, random, time_limit, environment_kwargs,
+  return _writing("plane_drawing", _drawing, random, time_limit, environment_kwargs,
                   task_options)
 
 
 @SUITE.add(options.SPHERE, options.DRAWING, _NO_REWARD_VIZ)
 def sphere_drawing(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """A drawing (SVG) on a sphere."""
-  return _writing("sphere_drawing", _sphere_cap, _drawing, random, time_limit,
+  return _writing("sphere_drawing", _drawing, random, time_limit,
                   environment_kwargs, task_options)
 
 
 @SUITE.add(options.PLANE, options.HANDWRITING, _NO_REWARD_VIZ)
 def plane_handwriting(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """A recorded hand (InkML) on the table."""
-  return _writing("plane_handwriting", _desk, _handwriting, random, time_limit,
+  return _writing("plane_handwriting", _handwriting, random, time_limit,
                   environment_kwargs, task_options)
 
 
 @SUITE.add(options.SPHERE, options.HANDWRITING, _NO_REWARD_VIZ)
 def sphere_handwriting(random=None, time_limit=None, environment_kwargs=None, **task_options):
   """A recorded hand (InkML) on a sphere."""
-  return _writing("sphere_handwriting", _sphere_cap, _handwriting, random, time_limit,
+  return _writing("sphere_handwriting", _handwriting, random, time_limit,
                   environment_kwargs, task_options)
 
 

@@ -96,6 +96,33 @@ def test_any_hand_input_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs
   _load_and_run(*task_and_kwargs, actions)
 
 
+# The bottle's own options, on a task of each family that writes letters.
+_BOTTLE = {
+    "radius": st.floats(0.02, 0.2),
+    "axis": st.sampled_from(["x", "y"]),
+    "length": st.floats(0.05, 0.4),
+    "convex": st.booleans(),
+    "contact": st.booleans(),
+}
+
+
+@st.composite
+def _bottle_kwargs(draw):
+  task, kwargs = draw(_task_kwargs(("plane_text", "sphere_name")))
+  kwargs["surface"] = "cylinder"
+  for key in draw(st.sets(st.sampled_from(sorted(_BOTTLE)), max_size=3)):
+    kwargs[key] = draw(_JUNK if draw(st.integers(0, 3)) == 0 else _BOTTLE[key])
+  return task, kwargs
+
+
+@hypothesis.seed(20261223)
+@hypothesis.settings(max_examples=8, **_FUZZ)
+@hypothesis.given(_bottle_kwargs(), st.lists(_ACTION, max_size=30))
+def test_any_input_on_the_bottle_ends_in_a_value_error_or_a_whole_episode(task_and_kwargs,
+                                                                          actions):
+  _load_and_run(*task_and_kwargs, actions)
+
+
 def _load_and_run(task, kwargs, actions):
   """Loads the task, steps the actions, follows the plan to the end: a ValueError or an end."""
   try:

@@ -28,18 +28,24 @@ def test_a_task_is_checked_into_the_tables_defaults(task_name):
   settings = robowriter_dmc.load(task_name, task_kwargs={"text": "Hi"} if "text" in task_name
                                  else {}).task.settings
   tags = set(task_name.split("_"))
+  surface = "sphere" if "sphere" in tags else "plane"
+  # The options of another surface stay None; the task's own surface fills in its defaults.
+  own = options.SURFACE_DEFAULTS.get(surface, {})
+  assert settings.surface == surface
   for option in options.OPTIONS:
-    if option.timing:
+    field = option.field or option.name
+    if option.timing or field == "surface":
       continue
-    value = getattr(settings, option.field or option.name)
+    value = getattr(settings, field)
     if option.takes(tags):
-      assert value == ("Hi" if option.name == "text" else option.default), option.name
+      expected = "Hi" if option.name == "text" else own.get(field, option.default)
+      assert value == expected, option.name
     else:
       assert value is None, option.name
   assert settings.timing_params == {}
 
 
-@pytest.mark.parametrize("task_name,option", [("plane_text", "radius"), ("sphere_text", "locate"),
+@pytest.mark.parametrize("task_name,option", [("plane_text", "inkml"), ("sphere_text", "locate"),
                                               ("plane_text", "name"), ("plane_name", "text")])
 def test_an_option_of_other_tasks_names_the_tasks_that_take_it(task_name, option):
   with pytest.raises(ValueError) as error:
@@ -52,7 +58,9 @@ def test_an_option_of_other_tasks_names_the_tasks_that_take_it(task_name, option
 def test_the_help_lists_what_each_task_takes_and_no_more():
   plane, sphere = options.help_text(("plane", "text")), options.help_text(("sphere", "name"))
   assert "locate (" in plane and "locate (" not in sphere
-  assert "radius (in [0.85, 100] m, default 1.3)" in sphere and "radius (" not in plane
+  assert "surface ('plane' | 'sphere' | 'cylinder')" in plane and "surface (" in sphere
+  assert "the sphere's or the cylinder's radius (default 1.3 m, at least 0.85" in sphere
+  assert "radius (" in plane and "axis (" in plane  # surface="cylinder" on any task
   assert "pen_force (in [0.2, 1.8] N, default 1.0)" in plane
   assert options.help_text(("sphere", "text")) in suite.sphere_text.__doc__.replace("\n  ", "\n")
 

@@ -107,7 +107,7 @@ _BAD_KWARGS = [
     ("plane_text", {"text": "x" * 3000}, ["3000 characters", "5 mm", "wrap=True"]),
     ("plane_text", {"text": "x " * 8000, "wrap": True}, ["5 mm", "write less"]),
     ("plane_text", {"height": True}, ["height", "True", "number"]),
-    ("sphere_text", {"radius": _INF}, ["radius", "inf", "[0.85, 100]"]),
+    ("sphere_text", {"radius": _INF}, ["radius", "inf", "100"]),
     ("sphere_text", {"radius": "1"}, ["radius", "'1'", "number"]),
     ("sphere_text", {"radius": 0.2}, ["radius", "0.2", "[0.85, 100]"]),
     ("plane_text", {"damping": _NAN}, ["damping", "nan", "[0, 1]"]),
@@ -132,7 +132,7 @@ _BAD_KWARGS = [
     ("plane_text", {"timing": None}, ["timing", "None", "'minjerk'"]),
     ("plane_text", {"pen": 1}, ["pen", "1", "'normal'"]),
     ("plane_text", {"text": 5}, ["text", "5", "string"]),
-    ("plane_text", {"radius": 1.3}, ["radius", "unknown"]),  # a sphere task's keyword
+    ("plane_text", {"radius": 1.3}, ["radius", "surface is 'plane'"]),  # a sphere's, a bottle's
     ("plane_name", {"name": None}, ["name", "None", "string"]),
     ("plane_name", {"student_id": 2025531120}, ["student_id", "2025531120", "string"]),
 ]

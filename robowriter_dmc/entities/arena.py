@@ -14,7 +14,7 @@ _MOUNT_HALF_SIDE_M = 0.13
 _MOUNT_HEIGHT_M = 0.01
 
 
-def _xyaxes(pos, target, up=(0.0, 0.0, 1.0)):
+def camera_axes(pos, target, up=(0.0, 0.0, 1.0)):
   """MJCF camera axes looking from `pos` at `target`."""
   forward = np.subtract(target, pos) / np.linalg.norm(np.subtract(target, pos))
   if abs(np.dot(forward, up)) > 0.999:  # looking straight down: image up is +y
@@ -61,7 +61,7 @@ class WritingArena(composer.Arena):
                        diffuse=(0.3, 0.3, 0.3), castshadow=False)
     for camera_name, view in (("top_down", _TOP_DOWN), ("overview", _OVERVIEW)):
       root.worldbody.add("camera", name=camera_name, pos=view["pos"],
-                         xyaxes=_xyaxes(view["pos"], view["target"]), fovy=view["fovy"])
+                         xyaxes=camera_axes(view["pos"], view["target"]), fovy=view["fovy"])
 
   @property
   def solids(self):

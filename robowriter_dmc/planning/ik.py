@@ -179,9 +179,9 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
 
   Walks the path with the arm (a few Newton steps per sampled point, warm-started
   from the previous one), and at each sampled point maps a unit pen velocity
-  along the path (the pen axis held) to joint rates through the task
-  Jacobian's pseudo-inverse: the limit is `joint_speed_radps` over the largest
-  rate.
+  along the path (the pen axis held, and turning with the path where it is
+  given per point) to joint rates through the task Jacobian's pseudo-inverse:
+  the limit is `joint_speed_radps` over the largest rate.
 
   Args:
     kinematics: function q -> (tip_pos, jac_pos, tip_axis, jac_rot).
@@ -198,9 +198,14 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
   """
   points = np.asarray(points, dtype=float)
   picked = np.unique(np.concatenate([np.arange(0, len(points), stride), [len(points) - 1]]))
-  tangents = np.gradient(points, axis=0)
-  tangents /= np.maximum(np.linalg.norm(tangents, axis=1, keepdims=True), 1e-15)
+  steps = np.gradient(points, axis=0)
+  step_lengths = np.maximum(np.linalg.norm(steps, axis=1, keepdims=True), 1e-15)
+  tangents = steps / step_lengths
   axes = None if target_axis is None else np.broadcast_to(target_axis, points.shape)
+  # The held axis turns as the pen moves (along a curved surface's normal): at unit pen speed
+  # it turns at a x da/ds, which the wrist must follow too (25 rad/m on a 4 cm bottle).
+  turns = None if axes is None or np.ndim(target_axis) == 1 else np.cross(
+      axes, np.gradient(axes, axis=0) / step_lengths)
   q = np.array(q_start, dtype=float)
   limits = []
   state = kinematics(q)
@@ -211,7 +216,10 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
       q = q + _least_norm(jacobian, error)
       state = kinematics(q)  # also the next point's first
     jacobian, _ = _task(*state, points[i], held)
-    wanted = np.concatenate([tangents[i], np.zeros(len(jacobian) - 3)])
+    if turns is None:
+      wanted = np.concatenate([tangents[i], np.zeros(len(jacobian) - 3)])
+    else:  # the axis rows of `_task` are its turn in the basis normal to the axis
+      wanted = np.concatenate([tangents[i], _normal_basis(state[2]) @ turns[i]])
     rates = np.abs(_least_norm(jacobian, wanted))
     limits.append(joint_speed_radps / max(rates.max(), 1e-12))
   return np.interp(np.arange(len(points)), picked, limits), q

@@ -23,6 +23,8 @@ from robowriter_dmc.planning import surfaces
 # no radius), and the sphere's centre and radius.
 PLANE_JITTER = (0.02, 0.02, 0.01, math.radians(5.0), 0.0)
 SPHERE_JITTER = (0.02, 0.02, 0.01, 0.0, 0.02)
+# A bottle's: its label is a few centimetres across, and it keeps its axis (no yaw).
+CYLINDER_JITTER = (0.005, 0.002, 0.002, 0.0, 0.0)
 # surface_offset's bounds, (bound, unit) for dx, dy, dz, yaw and dr: beyond them the text leaves
 # the sheet or the arm's reach. For dr: the point under the area's centre stays put; at the
 # smallest radius, 0.85 m, 0.80 m still spans the sheet (0.59 m from the axis to its corners),
@@ -99,16 +101,19 @@ class SurfaceOffset:
     flatter (dr > 0) or deeper there, in its own (the plan's) frame.
 
     Args:
-      surface: a `surfaces.Sphere`, or a `Plane` (returned as it is).
+      surface: a `surfaces.Sphere`, or another surface (returned as it is).
       pivot_xy: (x, y) of the writing area's centre, m.
 
     Raises:
-      ValueError: for a radius change on a plane, or one that leaves no
+      ValueError: for a radius change but on a sphere, or one that leaves no
         positive radius.
     """
-    if isinstance(surface, surfaces.Plane):
-      if self.dr_m:
+    if not isinstance(surface, surfaces.Sphere):
+      if self.dr_m and isinstance(surface, surfaces.Plane):
         raise ValueError(f"a plane has no radius to change: its offset takes dr_m=0, "
+                         f"got dr_m={self.dr_m}")
+      if self.dr_m:
+        raise ValueError(f"only a sphere's radius changes: a cylinder's offset takes dr_m=0, "
                          f"got dr_m={self.dr_m}")
       return surface
     if not self.dr_m:
@@ -120,14 +125,18 @@ class SurfaceOffset:
                                radius_m=radius + self.dr_m)
 
   def moved(self, surface, pivot_xy):
-    """The `surface` where it lies: a `Plane` or a `Sphere` again.
+    """The `surface` where it lies: a `Plane`, a `Sphere` or a `Cylinder` again.
 
     Raises:
-      ValueError: for a radius change on a plane (see `recurved`).
+      ValueError: for a radius change but on a sphere (see `recurved`), or a
+        yaw of a cylinder.
     """
     surface = self.recurved(surface, pivot_xy)
     if isinstance(surface, surfaces.Plane):
       return surfaces.Plane(surface.height_m + self.dz_m)
+    if isinstance(surface, surfaces.Cylinder) and self.yaw_rad:
+      raise ValueError(f"a cylinder keeps its axis along {surface.axis}: its offset takes "
+                       f"yaw=0, got yaw={self.yaw_rad}")
     centre = self.apply(np.asarray(surface.centre, dtype=float), pivot_xy)
     return dataclasses.replace(surface, centre=tuple(float(c) for c in centre))
 

@@ -21,3 +21,8 @@ JOINT_SPEED_LIMIT_RADPS = np.pi
 # Constants: a caller that changes its copy in place must not change everyone's.
 for _pose in (START_POSE, REST_POSE):
   _pose.flags.writeable = False
+# How far from vertical a pen held along a surface's normal may lean where it writes, degrees.
+# Over a 4 cm bottle lying across the desk the arm follows the normal to 32 degrees either side
+# of the top ("Hi 42" 40 mm tall, every check passed) and folds into itself at 42 (the shoulder
+# hits the wrist): a bottle's label is as wide as this lets such a pen write.
+MAX_PEN_TILT_DEG = 35.0

@@ -95,14 +95,14 @@ class Cylinder:
     uv = np.atleast_2d(np.asarray(uv, dtype=float))
     starts = self.projection.to_world(uv)
     t, passing = self._roots(starts)
-    if np.any(passing > self.radius_m):
+    if np.any(passing > self.radius_m * (1 + 1e-12)):
       worst = int(np.argmax(passing))
       raise ValueError(f"layout points up to {passing[worst] - self.radius_m:.4f} m off the "
                        f"cylinder (at ({uv[worst, 0]:.4f}, {uv[worst, 1]:.4f}) m) cannot be "
                        f"projected on a cylinder of radius {self.radius_m} m")
     points = starts + t[:, None] * self.projection.d
     beyond = np.abs((points - self.centre) @ self._a) - self.length_m / 2
-    if np.any(beyond > 0):
+    if np.any(beyond > 1e-12):  # a point at the end, but for rounding, is on it
       worst = int(np.argmax(beyond))
       raise ValueError(f"layout points up to {beyond[worst]:.4f} m beyond the cylinder's end "
                        f"(at ({uv[worst, 0]:.4f}, {uv[worst, 1]:.4f}) m): its written length is "
@@ -149,15 +149,16 @@ class Cylinder:
     """The largest normal curvature, 1/m: 1/R, around the axis."""
     return 1.0 / self.radius_m
 
-  def writable_region(self):
+  def writable_region(self, max_steepness_deg=projection_lib.MAX_STEEPNESS_DEG):
     """(u_min, v_min, u_max, v_max), metres: the layout rectangle the pen can write.
 
-    Where the rays meet the side within `projection.MAX_STEEPNESS_DEG` of
-    facing the pen, along the written length. With d across the axis, a ray
-    a distance s from the axis (in the layout plane) meets the side where
-    sin(angle) = s / R, inside or out: |s| <= R sin(limit). This closed form
-    needs the axis along the layout's U or V (projecting across it); other
-    directions are sampled (`measures.writable_region`).
+    Where the rays meet the side within `max_steepness_deg` (by default
+    `projection.MAX_STEEPNESS_DEG`) of facing the pen, along the written
+    length. With d across the axis, a ray a distance s from the axis (in the
+    layout plane) meets the side where sin(angle) = s / R, inside or out:
+    |s| <= R sin(limit). This closed form needs the axis along the layout's
+    U or V (projecting across it); other directions are sampled
+    (`measures.writable_region`).
 
     Raises:
       ValueError: if the axis does not lie along U or V.
@@ -172,5 +173,5 @@ class Cylinder:
     half = np.empty(2)
     lengthwise = int(np.argmax(along))
     half[lengthwise] = self.length_m / 2
-    half[1 - lengthwise] = self.radius_m * math.sin(math.radians(projection_lib.MAX_STEEPNESS_DEG))
+    half[1 - lengthwise] = self.radius_m * math.sin(math.radians(max_steepness_deg))
     return tuple(float(x) for x in (*(centre - half), *(centre + half)))

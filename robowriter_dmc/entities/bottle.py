@@ -1,0 +1,150 @@
+"""A bottle lying on the desk, its label the written part of a cylinder.
+
+The bottle is a MuJoCo cylinder, solid and smooth (it is what the arm must
+not run into, and what a sprung nib touches); the label wrapped round its top
+is a thin shell generated as a mesh over the label's area (`sphere_cap.cap_mesh`
+serves any surface that projects down), only seen. The desk under it is the
+plane tasks' wood.
+"""
+
+import math
+
+from dm_control import mjcf
+import numpy as np
+
+from robowriter_dmc.entities import arena
+from robowriter_dmc.entities import assets
+from robowriter_dmc.entities import pen
+from robowriter_dmc.entities import sphere_cap
+from robowriter_dmc.entities import surface_prop
+from robowriter_dmc.planning import layout as layout_lib
+from robowriter_dmc.planning import surfaces
+from robowriter_dmc.robots import ur5e
+
+# The label's shell, under the written face, m: thin enough that the bottle's
+# side stays within it, and the label shows as a sheet round it.
+_LABEL_THICKNESS_M = 0.001
+# The bottle reaches this far beyond its label at each end, m; the desk this far
+# beyond the bottle on every side.
+_BOTTLE_END_M = 0.04
+_DESK_BORDER_M = 0.1
+_DESK_THICKNESS_M = 0.02
+# Vertices of the label's mesh along the axis and round it: at 4 cm radius a
+# 60-degree band in 24 steps sags 24 um between vertices, far below a pixel.
+_GRID_ALONG, _GRID_ROUND = 21, 24
+# The label's writing area keeps this clear of its edges (a sheet's 2 cm would
+# leave a 4 cm bottle a 3 cm band), m.
+_MARGIN_M = 0.004
+# The close-up camera, from the arm's side of the desk: behind and above the label, m, and its
+# field of view, degrees, which frames the default 20 cm label.
+_CLOSE_UP_FROM_M = (0.0, -0.28, 0.2)
+_CLOSE_UP_FOVY_DEG = 45
+
+
+def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, convex=True):
+  """The `surfaces.Cylinder` of a bottle lying on the desk with its middle over `centre_xy`.
+
+  Args:
+    desk_height_m: the desk top's height, m.
+    centre_xy: (x, y) under the label's middle, m.
+    radius_m: the bottle's radius, m.
+    axis: "x" or "y": lying across the desk, or toward the arm.
+    length_m: the label's length along the axis, m.
+    convex: only True: the bottle's outside (its inside is not built).
+
+  Raises:
+    ValueError: for the inside of a cylinder.
+  """
+  if not convex:
+    raise ValueError("convex=False, the inside of a cylinder, is not built yet: a cylinder is "
+                     "a bottle lying on the desk, written on its outside (convex=True)")
+  x, y = (float(c) for c in centre_xy)
+  return surfaces.Cylinder(centre=(x, y, desk_height_m + radius_m), axis=axis,
+                           radius_m=radius_m, convex=True, length_m=length_m)
+
+
+def label_area(surface, pen_mode):
+  """The `layout.WritingArea` of the label: the band the pen can write in.
+
+  A vertical pen writes where the side faces up within the projection's
+  steepness limit (`surfaces.MAX_STEEPNESS_DEG`); a pen along the normal
+  leans with the side, and the arm follows it to `ur5e.MAX_PEN_TILT_DEG`.
+  """
+  steepest = (surfaces.MAX_STEEPNESS_DEG if pen_mode == "vertical" else
+              min(surfaces.MAX_STEEPNESS_DEG, ur5e.MAX_PEN_TILT_DEG))
+  u_min, v_min, u_max, v_max = surface.writable_region(steepest)
+  return layout_lib.WritingArea(x_min_m=u_min, y_min_m=v_min, x_max_m=u_max, y_max_m=v_max,
+                                margin_m=_MARGIN_M)
+
+
+def label_bounds(area):
+  """(x_min, y_min, x_max, y_max) of the label that takes ink, m: the whole band the pen can
+  write in (the area's margin keeps the text inside it)."""
+  return area.x_min_m, area.y_min_m, area.x_max_m, area.y_max_m
+
+
+def _quat_along(axis):
+  """(w, x, y, z) turning a MuJoCo cylinder's own axis, z, onto world `axis`."""
+  half = math.sqrt(0.5)
+  return {"x": (half, 0.0, half, 0.0), "y": (half, -half, 0.0, 0.0)}[axis]
+
+
+class Bottle(surface_prop.SurfaceProp):
+  """A bottle of the cylinder's radius lying on a desk, with a label where the ink goes.
+
+  Its camera "bottle/close_up" frames the label from the arm's side.
+
+  Args:
+    surface: the `surfaces.Cylinder` of its outside.
+    label_bounds: (x_min, y_min, x_max, y_max) of the label, m (the label
+      wraps round the top, so these are its extent seen from above).
+    desk_height_m: the desk top's height, m.
+    contact: the bottle collides with a sprung nib (`pen.NIB_CONTYPE`).
+  """
+
+  def _build(self, surface, label_bounds, desk_height_m, contact=False, name="bottle"):
+    self._mjcf_root = mjcf.from_path(assets.xml_path("bottle.xml"))
+    self._mjcf_root.model = name
+    self._surface = surface
+    self._material_bounds = self._sheet_bounds = tuple(label_bounds)
+    self._body = self._mjcf_root.find("body", "bottle")
+    centre = np.asarray(surface.centre)
+    half_length = surface.length_m / 2 + _BOTTLE_END_M
+    self._bottle = self._body.add(
+        "geom", name="bottle", type="cylinder", material="glass", pos=centre,
+        size=(surface.radius_m - _LABEL_THICKNESS_M, half_length),
+        quat=_quat_along(surface.axis))
+    if contact:  # what the nib touches: the side itself, under the label's visual shell
+      self._body.add("geom", name="side", type="cylinder", pos=centre,
+                     size=(surface.radius_m, half_length), quat=_quat_along(surface.axis),
+                     group=3, rgba=(0, 0, 0, 0), contype=0, conaffinity=pen.NIB_CONTYPE,
+                     solref=pen.CONTACT_SOLREF, solimp=pen.CONTACT_SOLIMP,
+                     condim=pen.CONTACT_CONDIM)
+    vertices, faces = sphere_cap.cap_mesh(surface, label_bounds, _LABEL_THICKNESS_M,
+                                          grid=self._grid(surface.axis))
+    mesh = self._mjcf_root.asset.add("mesh", name="label", vertex=vertices.ravel(),
+                                     face=faces.ravel())
+    self._body.add("geom", name="label", type="mesh", mesh=mesh, material="label")
+    # The desk under it, its top where the bottle rests.
+    reach = np.full(3, half_length + _DESK_BORDER_M)
+    reach["xy".index(surface.axis)] = half_length + _DESK_BORDER_M
+    reach[1 - "xy".index(surface.axis)] = surface.radius_m + _DESK_BORDER_M
+    self._desk = self._body.add(
+        "geom", name="desk", type="box", material="wood",
+        pos=(centre[0], centre[1], desk_height_m - _DESK_THICKNESS_M / 2),
+        size=(reach[0], reach[1], _DESK_THICKNESS_M / 2))
+    self._solids = {"the bottle": [self._bottle], "the desk": [self._desk]}
+    at = centre + (0.0, 0.0, surface.radius_m)
+    eye = at + np.asarray(_CLOSE_UP_FROM_M) * max(1.0, surface.length_m / 0.2)
+    self._mjcf_root.worldbody.add("camera", name="close_up", pos=eye,
+                                  xyaxes=arena.camera_axes(eye, at), fovy=_CLOSE_UP_FOVY_DEG)
+
+  @staticmethod
+  def _grid(axis):
+    """(vertices along x, along y) of the label's mesh."""
+    return (_GRID_ALONG, _GRID_ROUND) if axis == "x" else (_GRID_ROUND, _GRID_ALONG)
+
+  @property
+  def surface(self):
+    """The `surfaces.Cylinder` the bottle was built for."""
+    return self._surface

@@ -1,0 +1,127 @@
+"""Text on a bottle lying on the desk (surface="cylinder"): written on its label as on a sheet."""
+
+import functools
+
+import numpy as np
+import pytest
+
+import robowriter_dmc
+from robowriter_dmc import runner
+from robowriter_dmc.control import policies
+from robowriter_dmc.grading import checks
+from robowriter_dmc.grading import report
+from robowriter_dmc.planning import surfaces
+from robowriter_dmc.rendering import render
+from robowriter_dmc.robots import ur5e
+from robowriter_dmc.tasks import ink as ink_lib
+
+_TEXT = "Hi 42"
+
+
+@functools.lru_cache(maxsize=None)
+def _written(controller="builtin", pen="vertical", axis="x"):
+  """One episode on the default bottle, and its figures."""
+  pen_kwargs = dict(contact=True) if pen == "contact" else dict(pen=pen)
+  env = robowriter_dmc.load("plane_text", task_kwargs=dict(
+      surface="cylinder", text=_TEXT, controller=controller, axis=axis, **pen_kwargs))
+  run = runner.run_episode(env, policies.builtin(env) if controller == "external" else None)
+  return env, run, report.evaluate(env.task, wall_time_s=run.wall_s)
+
+
+@pytest.mark.parametrize("controller, pen, axis", [("builtin", "vertical", "x"),
+                                                   ("external", "vertical", "x"),
+                                                   ("builtin", "normal", "y"),
+                                                   ("builtin", "normal", "x"),
+                                                   ("builtin", "brush", "x"),
+                                                   ("builtin", "contact", "x")])
+def test_the_ink_follows_the_plan_on_the_label_and_every_check_passes(controller, pen, axis):
+  env, run, figures = _written(controller, pen, axis)
+  assert run.terminated and run.fault is None
+  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
+  assert all(c.passed for c in grade), [c for c in grade if not c.passed]
+  # Text's bounds; the pen along the normal follows it turning at 1/R, 25 rad/m (0.1-0.2 mm).
+  assert figures.pen_down_line_error_rms_mm < 0.3 and figures.pen_down_line_error_max_mm < 1.0
+  if pen == "vertical":
+    assert figures.pen_down_line_error_rms_mm < 0.05
+  assert figures.pen_down_surface_error_max_mm < 0.5 and figures.ink_coverage >= 0.99
+  # The ink lies on the bottle's side, on its label, and curves round it.
+  surface = env.task.surface
+  assert isinstance(surface, surfaces.Cylinder) and surface.axis == axis
+  ink = np.concatenate(env.task.ink_polylines())
+  distance = np.abs(surface.signed_distance(ink))
+  assert distance.max() <= ink_lib.CONTACT_M and np.median(distance) < 2e-4
+  x_min, y_min, x_max, y_max = env.task.sheet_bounds
+  assert ((ink[:, 0] >= x_min) & (ink[:, 0] <= x_max) & (ink[:, 1] >= y_min)
+          & (ink[:, 1] <= y_max)).all()
+  assert np.ptp(ink[:, 2]) > 2e-3  # it does curve: the text spans the label's band
+  if pen in ("normal", "brush"):  # the pen along the normal while it writes
+    record = env.task.tip_record()
+    down = record["pen_down"].astype(bool) & (record["ink_width"] > 0)
+    normals = surface.normal(record["tip"][down])
+    cosine = -(record["pen_axis"][down] * normals).sum(axis=1)
+    assert np.degrees(np.arccos(np.clip(cosine, -1, 1))).max() < 2.0
+
+
+def test_a_pen_along_the_normal_writes_a_band_the_arm_can_lean_to():
+  vertical, normal = _written()[0].task, _written(pen="normal")[0].task
+  steepest = {}
+  for task in (vertical, normal):
+    normals = task.surface.normal(np.concatenate(task.plan_polylines()))
+    steepest[task] = np.degrees(np.arccos(normals[:, 2])).max()
+  assert 25 < steepest[normal] <= ur5e.MAX_PEN_TILT_DEG < steepest[vertical] <= 60
+  # What does not fit the narrower band is refused before anything runs.
+  with pytest.raises(ValueError, match="too"):
+    robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", text=_TEXT,
+                                                       pen="normal", height=0.04))
+  robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", text=_TEXT, height=0.04))
+
+
+def test_the_builtin_policy_writes_what_the_builtin_mode_writes():
+  builtin, external = _written()[0], _written("external")[0]
+  np.testing.assert_array_equal(external.task.tip_record()["tip"],
+                                builtin.task.tip_record()["tip"])
+
+
+def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
+  env = _written()[0]
+  settings = env.task.settings
+  assert (settings.surface, settings.radius_m, settings.convex, settings.axis,
+          settings.length_m) == ("cylinder", 0.04, True, "x", 0.2)
+  # The band the pen can write in: 60 degrees either side of the top, less the margin.
+  area = env.task.area
+  assert area.y_max_m - area.y_min_m == pytest.approx(2 * 0.04 * np.sin(np.radians(60)))
+  low, high = env.task.layout.boxes[0].low, env.task.layout.boxes[-1].high
+  assert low[1] >= area.y_min_m and high[1] <= area.y_max_m
+  # The sphere's defaults are as they were.
+  sphere = robowriter_dmc.load("sphere_text", task_kwargs=dict(text="Hi")).task.settings
+  assert (sphere.surface, sphere.radius_m, sphere.convex, sphere.axis) == ("sphere", 1.3, False,
+                                                                           None)
+
+
+@pytest.mark.parametrize("kwargs, words", [
+    (dict(surface="cylinder", radius=1.3), "cylinder's radius"),
+    (dict(surface="cylinder", radius=0.01), "radius"),
+    (dict(axis="y"), "axis is an option of the cylinder surface"),
+    (dict(surface="sphere", length=0.1), "length is an option of the cylinder surface"),
+    (dict(length=0.1), "surface='cylinder'"),
+    (dict(convex=True), "pass surface='cylinder'"),
+    (dict(surface="cylinder", convex=False), "inside of a cylinder"),
+    (dict(surface="cylinder", locate="camera"), "locate='camera' finds the desk's sheet"),
+    (dict(surface="cylinder", text="Hello World", height=0.03), "too"),
+    (dict(surface="cylinder", surface_offset=(0, 0, 0, 0.1)), "keeps its axis"),
+    (dict(surface="cylinder", surface_offset=(0, 0, 0, 0, 0.01)), "radius"),
+    (dict(surface="torus"), "surface"),
+])
+def test_bad_options_are_a_value_error_before_anything_runs(kwargs, words):
+  with pytest.raises(ValueError, match=words):
+    robowriter_dmc.load("plane_text", task_kwargs=dict(dict(text="Hi"), **kwargs))
+
+
+def test_the_bottles_own_camera_shows_the_ink_on_its_label():
+  written = _written()[0]
+  fresh = robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", text=_TEXT))
+  fresh.reset()
+  before, after = (render.render_task(env, "bottle/close_up", 160, 120) for env in (fresh, written))
+  # The ink is dark on the white label: pixels that were light and now are dark.
+  inked = (before.mean(axis=2) > 200) & (after.mean(axis=2) < 120)
+  assert inked.sum() > 30, inked.sum()
