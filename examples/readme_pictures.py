@@ -27,7 +27,8 @@ _CASES = (("plane_name", {}, ""), ("plane_text", {}, ""), ("sphere_name", {}, ""
           ("sphere_text", {}, ""), ("sphere_text", {"convex": True}, "_convex"),
           ("plane_text", _LONG, "_long_mixed"), ("sphere_text", _LONG, "_long_mixed"),
           ("plane_text", _NAMES, "_names"), ("sphere_drawing", {}, ""),
-          ("plane_text", {"surface": "cylinder"}, "_bottle"))
+          ("plane_text", {"surface": "cylinder"}, "_bottle"),
+          ("plane_text", {"surface": "cylinder", "axis": "z", "wrap": True}, "_mug"))
 
 
 def main():

@@ -157,8 +157,9 @@ CYLINDER = "cylinder"
 SURFACES = (PLANE, SPHERE, CYLINDER)
 SURFACE_DEFAULTS = {
     SPHERE: dict(radius_m=1.3, convex=False),
-    # A bottle lying across the desk, its label 20 cm long.
-    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=0.2),
+    # A bottle lying across the desk; its label's length is the bottle's or the mug's
+    # (`entities.bottle.label_length_m`).
+    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=None),
 }
 RADIUS_RANGES_M = {
     SPHERE: (0.85, 100.0),  # at least the arm's reach, so the area fits on it; a near-plane
@@ -194,11 +195,12 @@ OPTIONS = (
            max(high for _, high in RADIUS_RANGES_M.values()), unit="m", field="radius_m"),
     Option("convex", FLAG, "write on the outside (a ball, a bottle) or the inside (a bowl, a "
            "tube) (default: a sphere's inside, a cylinder's outside)"),
-    Option("axis", CHOICE, "the cylinder's axis: lying along 'x' (across the desk) or 'y' "
-           f"(default {SURFACE_DEFAULTS[CYLINDER]['axis']!r})", choices=("x", "y")),
+    Option("axis", CHOICE, "the cylinder's axis: lying along 'x' (across the desk) or 'y', "
+           "or standing, 'z' (a mug, written on its side from the arm) "
+           f"(default {SURFACE_DEFAULTS[CYLINDER]['axis']!r})", choices=("x", "y", "z")),
     Option("length", NUMBER, "the cylinder's written length along its axis: its label "
-           f"(default {SURFACE_DEFAULTS[CYLINDER]['length_m']} m)", None, 0.02, 0.9, unit="m",
-           field="length_m"),
+           "(default 0.2 m lying, 0.1 m standing; a mug at most 0.12 m)", None, 0.02, 0.9,
+           unit="m", field="length_m"),
     # How.
     Option("controller", CHOICE, "'builtin': the built-in controller writes and the action "
            "offsets its joint targets; 'external': the action is the joint velocities",

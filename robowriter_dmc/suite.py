@@ -164,7 +164,12 @@ def _sphere_cap(settings):
 
 
 def _bottle(settings):
-  """The cylinder lying on the desk at the writing area's centre, and its label's area."""
+  """The cylinder lying on the desk at the writing area's centre (or a mug standing beyond it),
+  and its label's area."""
+  if settings.contact and settings.axis == "z":
+    raise ValueError("contact=True on a standing mug (axis='z') is not built yet: the sprung "
+                     "nib held level does not hold its force there; contact works on a bottle "
+                     "lying down (axis 'x' or 'y'), or the mug is written kinematically")
   centre = layout_lib.WritingArea().centre
   surface = bottle.resting_on(_WRITE_HEIGHT_M, centre, radius_m=settings.radius_m,
                               axis=settings.axis, length_m=settings.length_m,

@@ -35,30 +35,64 @@ _GRID_ALONG, _GRID_ROUND = 21, 24
 # The label's writing area keeps this clear of its edges (a sheet's 2 cm would
 # leave a 4 cm bottle a 3 cm band), m.
 _MARGIN_M = 0.004
+# A mug stands this much farther from the arm than a bottle lies (its pen, 12 cm long, points
+# at it level from the arm's side), and its label starts this high above the desk, m.
+_MUG_BEYOND_M = 0.15
+_MUG_FOOT_M = 0.01
+# The labels' lengths by default, and the tallest a mug's may be, m: the arm leaves a taller
+# mug's label sweeping the pen through its top.
+_BOTTLE_LENGTH_M, _MUG_LENGTH_M, _MUG_MAX_LENGTH_M = 0.2, 0.1, 0.12
+# A mug's side is written level, from the arm: along +y.
+_FROM_THE_ARM = surfaces.Projection(direction=(0.0, 1.0, 0.0))
 # The close-up camera, from the arm's side of the desk: behind and above the label, m, and its
 # field of view, degrees, which frames the default 20 cm label.
 _CLOSE_UP_FROM_M = (0.0, -0.28, 0.2)
 _CLOSE_UP_FOVY_DEG = 45
 
 
+def label_length_m(axis, length_m=None):
+  """The label's length along the axis, m: `length_m`, or a bottle's 20 cm, a mug's 10 cm.
+
+  Raises:
+    ValueError: for a mug taller than `_MUG_MAX_LENGTH_M`.
+  """
+  if axis == "z" and length_m is not None and length_m > _MUG_MAX_LENGTH_M:
+    raise ValueError(f"length={length_m} m: a standing mug's label is at most "
+                     f"{_MUG_MAX_LENGTH_M} m tall; above that the mug's top is in the way of the "
+                     f"pen as the arm leaves it (a 20 cm one is hit on the way back)")
+  if length_m is not None:
+    return length_m
+  return _MUG_LENGTH_M if axis == "z" else _BOTTLE_LENGTH_M
+
+
 def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, convex=True):
-  """The `surfaces.Cylinder` of a bottle lying on the desk with its middle over `centre_xy`.
+  """The `surfaces.Cylinder` of a bottle lying on the desk, or a mug standing on it.
+
+  A bottle (axis "x" or "y") lies with its middle over `centre_xy` and is
+  written from above. A mug (axis "z") stands `_MUG_BEYOND_M` farther from
+  the arm than `centre_xy`, its side written along +y, from the arm: its
+  label's lower edge `_MUG_FOOT_M` above the desk.
 
   Args:
     desk_height_m: the desk top's height, m.
     centre_xy: (x, y) under the label's middle, m.
-    radius_m: the bottle's radius, m.
-    axis: "x" or "y": lying across the desk, or toward the arm.
-    length_m: the label's length along the axis, m.
-    convex: only True: the bottle's outside (its inside is not built).
+    radius_m: the cylinder's radius, m.
+    axis: "x" or "y": lying across the desk, or toward the arm; "z": standing.
+    length_m: the label's length along the axis, m, or None (`label_length_m`).
+    convex: only True: the outside (the inside is not built).
 
   Raises:
     ValueError: for the inside of a cylinder.
   """
   if not convex:
     raise ValueError("convex=False, the inside of a cylinder, is not built yet: a cylinder is "
-                     "a bottle lying on the desk, written on its outside (convex=True)")
+                     "a bottle or a mug on the desk, written on its outside (convex=True)")
   x, y = (float(c) for c in centre_xy)
+  length_m = label_length_m(axis, length_m)
+  if axis == "z":
+    return surfaces.Cylinder(
+        centre=(x, y + _MUG_BEYOND_M, desk_height_m + _MUG_FOOT_M + length_m / 2), axis="z",
+        radius_m=radius_m, convex=True, length_m=length_m, projection=_FROM_THE_ARM)
   return surfaces.Cylinder(centre=(x, y, desk_height_m + radius_m), axis=axis,
                            radius_m=radius_m, convex=True, length_m=length_m)
 
@@ -73,8 +107,10 @@ def label_area(surface, pen_mode):
   steepest = (surfaces.MAX_STEEPNESS_DEG if pen_mode == "vertical" else
               min(surfaces.MAX_STEEPNESS_DEG, ur5e.MAX_PEN_TILT_DEG))
   u_min, v_min, u_max, v_max = surface.writable_region(steepest)
+  # A mug's layout plane stands upright, far from the base: no base distance to keep there.
+  base = 0.0 if surface.axis == "z" else layout_lib.WritingArea.min_base_distance_m
   return layout_lib.WritingArea(x_min_m=u_min, y_min_m=v_min, x_max_m=u_max, y_max_m=v_max,
-                                margin_m=_MARGIN_M)
+                                margin_m=_MARGIN_M, min_base_distance_m=base)
 
 
 def label_bounds(area):
@@ -86,7 +122,8 @@ def label_bounds(area):
 def _quat_along(axis):
   """(w, x, y, z) turning a MuJoCo cylinder's own axis, z, onto world `axis`."""
   half = math.sqrt(0.5)
-  return {"x": (half, 0.0, half, 0.0), "y": (half, -half, 0.0, 0.0)}[axis]
+  return {"x": (half, 0.0, half, 0.0), "y": (half, -half, 0.0, 0.0),
+          "z": (1.0, 0.0, 0.0, 0.0)}[axis]
 
 
 class Bottle(surface_prop.SurfaceProp):
@@ -110,12 +147,16 @@ class Bottle(surface_prop.SurfaceProp):
     self._body = self._mjcf_root.find("body", "bottle")
     centre = np.asarray(surface.centre)
     half_length = surface.length_m / 2 + _BOTTLE_END_M
+    body_centre = centre.copy()
+    if surface.axis == "z":  # a mug stands on the desk: from its foot to above its label
+      foot, top = desk_height_m, centre[2] + half_length
+      body_centre[2], half_length = (foot + top) / 2, (top - foot) / 2
     self._bottle = self._body.add(
-        "geom", name="bottle", type="cylinder", material="glass", pos=centre,
+        "geom", name="bottle", type="cylinder", material="glass", pos=body_centre,
         size=(surface.radius_m - _LABEL_THICKNESS_M, half_length),
         quat=_quat_along(surface.axis))
     if contact:  # what the nib touches: the side itself, under the label's visual shell
-      self._body.add("geom", name="side", type="cylinder", pos=centre,
+      self._body.add("geom", name="side", type="cylinder", pos=body_centre,
                      size=(surface.radius_m, half_length), quat=_quat_along(surface.axis),
                      group=3, rgba=(0, 0, 0, 0), contype=0, conaffinity=pen.NIB_CONTYPE,
                      solref=pen.CONTACT_SOLREF, solimp=pen.CONTACT_SOLIMP,
@@ -126,22 +167,23 @@ class Bottle(surface_prop.SurfaceProp):
                                      face=faces.ravel())
     self._body.add("geom", name="label", type="mesh", mesh=mesh, material="label")
     # The desk under it, its top where the bottle rests.
-    reach = np.full(3, half_length + _DESK_BORDER_M)
-    reach["xy".index(surface.axis)] = half_length + _DESK_BORDER_M
-    reach[1 - "xy".index(surface.axis)] = surface.radius_m + _DESK_BORDER_M
+    reach = np.full(2, surface.radius_m + _DESK_BORDER_M)  # a mug's: round its foot
+    if surface.axis != "z":
+      reach["xy".index(surface.axis)] = half_length + _DESK_BORDER_M
     self._desk = self._body.add(
         "geom", name="desk", type="box", material="wood",
         pos=(centre[0], centre[1], desk_height_m - _DESK_THICKNESS_M / 2),
         size=(reach[0], reach[1], _DESK_THICKNESS_M / 2))
     self._solids = {"the bottle": [self._bottle], "the desk": [self._desk]}
-    at = centre + (0.0, 0.0, surface.radius_m)
+    at = centre + ((0.0, -surface.radius_m, 0.0) if surface.axis == "z" else
+                   (0.0, 0.0, surface.radius_m))
     eye = at + np.asarray(_CLOSE_UP_FROM_M) * max(1.0, surface.length_m / 0.2)
     self._mjcf_root.worldbody.add("camera", name="close_up", pos=eye,
                                   xyaxes=arena.camera_axes(eye, at), fovy=_CLOSE_UP_FOVY_DEG)
 
   @staticmethod
   def _grid(axis):
-    """(vertices along x, along y) of the label's mesh."""
+    """(vertices along the layout's u, along its v) of the label's mesh."""
     return (_GRID_ALONG, _GRID_ROUND) if axis == "x" else (_GRID_ROUND, _GRID_ALONG)
 
   @property

@@ -13,6 +13,7 @@ import numpy as np
 from scipy import spatial
 
 from robowriter_dmc.planning import geometry
+from robowriter_dmc.planning.surfaces import projection
 from robowriter_dmc.robots import ur5e
 
 
@@ -301,17 +302,18 @@ def _farthest_outside_m(area, ink_xy):
   return float(np.hypot(dx, dy).max())
 
 
-def _longest_drag_m(record):
+def _longest_drag_m(record, surface):
   """The longest sideways path (m) the tip inked while the plan had the pen up.
 
   A descent inks its last millimetre and a lift its first, straight down
-  and up: only the sideways part of a pen-up inked run counts.
+  and up (along the surface's projection): only the sideways part of a
+  pen-up inked run counts, across the projection.
   """
   tip = record["tip"]
   dragging = (record["ink_width"] > 0) & (record["pen_down"] < 0.5)
   longest = 0.0
   for start, stop in geometry.runs(dragging):
-    sideways = np.diff(tip[start:stop, :2], axis=0)
+    sideways = np.diff(projection.layout_points(surface, tip[start:stop]), axis=0)
     longest = max(longest, float(np.linalg.norm(sideways, axis=1).sum()))
   return longest
 
@@ -340,8 +342,9 @@ def evaluate(task, wall_time_s=None):
   line_error = distance_to_polylines(tip, expected) if len(tip) else np.zeros(0)
   ink = task.ink_polylines()
   ink_points = np.concatenate(ink) if ink else np.zeros((0, 3))
-  ink_on_sheet = task.to_sheet_frame(ink_points)[:, :2]  # seen from above, in the sheet's frame
+  ink_on_sheet = task.on_layout(ink_points)  # seen from above (along the projection), on the sheet
   planned = task.plan_polylines()
+  planned_on_sheet = [projection.layout_points(task.surface, p) for p in planned]  # planned there
   sim_time = float(record["time"][-1]) if steps else 0.0
   extra = {}
   if task.pen_force_setpoint_n is not None:
@@ -371,7 +374,7 @@ def evaluate(task, wall_time_s=None):
       ink_coverage=ink_coverage(expected, ink),
       # From where it belongs (a descent's ink, 1 mm up, is where it belongs).
       ink_on_sheet_error_max_mm=(1e3 * float(distance_to_polylines(
-          ink_on_sheet, [p[:, :2] for p in planned]).max()) if len(ink_points) else None),
+          ink_on_sheet, planned_on_sheet).max()) if len(ink_points) else None),
       pen_down_line_error_rms_mm=_rms_mm(line_error),
       pen_down_line_error_max_mm=1e3 * float(line_error.max(initial=0.0)),
       joint_speed_max_radps=float(np.abs(record["joint_vel"]).max(initial=0.0)),
@@ -387,5 +390,5 @@ def evaluate(task, wall_time_s=None):
       end_pose_error_rad=_pose_error_rad(record["joint_pos"][-1]) if steps else None,
       start_pose_error_rad=_pose_error_rad(record["joint_pos"][0]) if steps else None,
       ink_outside_area_mm=1e3 * _farthest_outside_m(task.area, ink_on_sheet),
-      travel_drag_max_mm=1e3 * _longest_drag_m(record),
+      travel_drag_max_mm=1e3 * _longest_drag_m(record, task.surface),
       **extra)

@@ -17,6 +17,7 @@ from robowriter_dmc.planning import ik as ik_lib
 from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.planning import recorded_timing
+from robowriter_dmc.planning.surfaces import projection as projection_lib
 from robowriter_dmc.robots import ur5e
 
 PEN_MODES = ("vertical", "normal")
@@ -33,12 +34,23 @@ _PEN_DOWN_AXIS = np.array([0.0, 0.0, -1.0])
 
 
 def pen_axes(pen_mode, surface, points):
-  """The pen axis wanted at (N, 3) points (or one (3,) point): down, or into the surface."""
+  """The pen axis wanted at (N, 3) points (or one (3,) point): down, or into the surface.
+
+  "vertical" is along the surface's projection: straight down, but for a surface
+  written along another direction (a standing mug's side, from the arm).
+  """
   if pen_mode == "vertical":
-    return _PEN_DOWN_AXIS
+    along = projection_lib.of(surface)
+    return _PEN_DOWN_AXIS if along.is_down else along.d
   if np.ndim(points) == 1:  # the per-step case
     return -surface.normal_at(points)
   return -surface.normal(points)
+
+
+def rest_pose(surface):
+  """The IK's posture for `surface`: `ur5e.REST_POSE` over a surface written from above, else
+  `ur5e.LEVEL_REST_POSE` (the pen level, as a standing mug's side is written)."""
+  return ur5e.REST_POSE if projection_lib.of(surface).is_down else ur5e.LEVEL_REST_POSE
 
 
 def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s):
@@ -69,8 +81,9 @@ def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s)
 def _joint_speed_caps(layout, surface, pen_mode, kinematics):
   """The timing's joint-speed cap: a function of each path, walked in plan order."""
   first = surface.project(layout.strokes[0].segments[0][0])[0]
-  state = {"q": ik_lib.solve(kinematics, ur5e.REST_POSE, first,
-                             pen_axes(pen_mode, surface, first), rest_pose=ur5e.REST_POSE)}
+  rest = rest_pose(surface)
+  state = {"q": ik_lib.solve(kinematics, rest, first, pen_axes(pen_mode, surface, first),
+                             rest_pose=rest)}
 
   def caps(points):
     limits, state["q"] = ik_lib.pen_speed_limits(kinematics, state["q"], points,
@@ -115,9 +128,10 @@ def carried_plan(plan, offset, pivot_xy, surface, pen_mode, kinematics, clock_s)
 def _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s):
   """The `plan.Plan` of `strokes` with the approach from and the return to the start pose."""
   start, end = strokes[0].start, strokes[-1].end
-  q_first = ik_lib.solve(kinematics, ur5e.REST_POSE, start, pen_axes(pen_mode, surface, start),
-                         rest_pose=ur5e.REST_POSE)
+  rest = rest_pose(surface)
+  q_first = ik_lib.solve(kinematics, rest, start, pen_axes(pen_mode, surface, start),
+                         rest_pose=rest)
   q_last = ik_lib.solve(kinematics, q_first, end, pen_axes(pen_mode, surface, end),
-                        rest_pose=ur5e.REST_POSE)
+                        rest_pose=rest)
   return plan_lib.Plan([_joint_move(ur5e.START_POSE, q_first), *strokes,
                         _joint_move(q_last, ur5e.START_POSE)], clock_s=clock_s)

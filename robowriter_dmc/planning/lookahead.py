@@ -21,6 +21,7 @@ from typing import Optional
 import numpy as np
 
 from robowriter_dmc.planning import geometry
+from robowriter_dmc.planning.surfaces import projection
 
 # The clock of the time law: the controller's 500 Hz.
 _CLOCK_S = 0.002
@@ -274,7 +275,7 @@ class BlendedTiming:
       # curves' joins are only tangent-continuous), so the acceleration is too.
       paths = [geometry.smooth(p, self.path_smoothing_m, step_m) for p in paths]
       if surface is not None:
-        paths = [surface.project(p[:, :2]) for p in paths]
+        paths = [surface.project(projection.layout_points(surface, p)) for p in paths]
     else:
       paths = [geometry.round_corners(pieces, self.travel_corner_m, step_m)]
       speed, accel = self.travel_speed_mps, self.travel_accel_mps2

@@ -18,6 +18,7 @@ from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import recorded_timing
 from robowriter_dmc.planning import timing as timing_lib
+from robowriter_dmc.planning.surfaces import projection
 
 # The timing policies a task can be asked for by name (task_kwarg `timing`).
 TIMINGS = {"blended": lookahead.BlendedTiming, "minjerk": timing_lib.MinJerkTiming,
@@ -263,7 +264,8 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
 
   Each segment is sampled every `step_m` in the plane and then projected onto
   the surface (so the path follows a curved surface instead of cutting
-  chords through it). Between strokes the pen lifts `lift_m` straight up,
+  chords through it). Between strokes the pen lifts `lift_m` straight up (or back
+  along the surface's projection, `projection.lift_direction`),
   travels at that height above the surface and comes straight down. The
   timing policy paces these pieces: `timing.MinJerkTiming` one move per
   piece, each from rest to rest; `lookahead.BlendedTiming` one move per
@@ -284,7 +286,7 @@ def plan_strokes(layout, surface, timing=None, lift_m=0.05, step_m=0.0005):
   timing = timing or timing_lib.MinJerkTiming()
   if not lift_m > 0 or not step_m > 0:
     raise ValueError(f"lift_m and step_m must be positive, got {lift_m}, {step_m}")
-  up = np.array([0.0, 0.0, lift_m])
+  up = lift_m * projection.lift_direction(surface)  # straight up, or back along the projection
 
   def line(a, b):
     return geometry.resample(np.stack([a, b]), step_m)

@@ -7,6 +7,7 @@ from matplotlib import figure as figure_lib
 from matplotlib import patches
 import numpy as np
 
+from robowriter_dmc.planning.surfaces import projection
 from robowriter_dmc.rendering import files
 
 # The narrowest ink line, points; a run of ink is drawn in pieces, each of one
@@ -46,11 +47,16 @@ def plot(task, path, title=None, bounds=None):
   axes.add_patch(patches.Rectangle((area.x_min_m, area.y_min_m), area.x_max_m - area.x_min_m,
                                    area.y_max_m - area.y_min_m, fill=False, lw=1, ec="0.6",
                                    ls="--"))
-  axes.add_patch(patches.Circle((0, 0), area.min_base_distance_m, color="0.9", zorder=0))
+  # Seen from above, or along a standing mug's projection: where the ink lies on the layout plane.
+  down = projection.of(task.surface).is_down
+  if down:  # what the arm cannot reach round its base
+    axes.add_patch(patches.Circle((0, 0), area.min_base_distance_m, color="0.9", zorder=0))
   for polyline in task.plan_polylines():
+    polyline = projection.layout_points(task.surface, polyline)
     axes.plot(polyline[:, 0], polyline[:, 1], color="0.75", lw=0.8 if is_brush else 4,
               solid_capstyle="round")
-  pieces, widths = ink_pieces(task.ink_polylines(), task.ink_widths())
+  ink_lines = task.ink_polylines() if down else [task.on_layout(p) for p in task.ink_polylines()]
+  pieces, widths = ink_pieces(ink_lines, task.ink_widths())
   ink = axes.add_collection(collections.LineCollection(pieces, colors="#141a73",
                                                        capstyle="round", joinstyle="round"))
   axes.set_aspect("equal")
@@ -58,9 +64,10 @@ def plot(task, path, title=None, bounds=None):
       area.x_min_m - 0.03, area.y_min_m - 0.03, area.x_max_m + 0.03, area.y_max_m + 0.03)
   axes.set_xlim(x_min, x_max)
   axes.set_ylim(y_min, y_max)
-  axes.set_xlabel("x (m)")
-  axes.set_ylabel("y (m)")
-  axes.set_title(title or "ink (dark) over the planned strokes (grey), seen from above")
+  axes.set_xlabel("x (m)" if down else "u (m), across the projection")
+  axes.set_ylabel("y (m)" if down else "v (m)")
+  axes.set_title(title or "ink (dark) over the planned strokes (grey), " + (
+      "seen from above" if down else "on the layout plane, along the projection"))
   figure.tight_layout()
   axes.apply_aspect()  # the axes' final box: its scale in points per metre
   origin, metre = axes.transData.transform([[0.0, 0.0], [1.0, 0.0]])

@@ -15,6 +15,10 @@ START_POSE = np.array([0.0, -2.32, -1.38, -2.45, 1.57, 0.0])
 # The course brief's rest pose, rad: elbow up, wrist down, pen over the
 # writing area. The IK's posture task pulls toward it.
 REST_POSE = np.array([-1.57, -1.57, 1.57, -1.57, -1.57, 0.0])
+# The rest pose for a pen held level, pointing away from the base along +y (a standing mug's
+# side, written from the arm): the wrist turned up a quarter turn. From REST_POSE the IK folds
+# the wrist under the desk and sweeps it through the mug on the way.
+LEVEL_REST_POSE = np.array([-1.57, -1.57, 1.57, 0.0, 1.57, 0.0])
 # The UR5e's joint speed limit (every joint), rad/s.
 JOINT_SPEED_LIMIT_RADPS = np.pi
 

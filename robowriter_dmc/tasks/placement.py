@@ -10,6 +10,7 @@ bounds in its own frame.
 import math
 
 from robowriter_dmc.planning import offset as offset_lib
+from robowriter_dmc.planning.surfaces import projection as projection_lib
 
 
 class SurfacePlacement:
@@ -34,6 +35,8 @@ class SurfacePlacement:
     self._fixed.moved(surface, pivot_xy)  # a radius change on a plane: refused now, not at reset
     self.jitter_bounds = jitter_bounds
     self.surface = surface
+    along = projection_lib.of(surface)
+    self._across = None if along.is_down and along.origin == (0.0, 0.0, 0.0) else along
     self._set_offset(self._fixed)
 
   def new_episode(self, physics, prop, watch, random_state):
@@ -61,8 +64,14 @@ class SurfacePlacement:
   def on_sheet(self, tip):
     """Whether a (3,) tip is over the material, which takes ink.
 
-    `to_sheet_frame`'s x and y, in plain floats: it runs every step.
+    `to_sheet_frame`'s x and y, in plain floats: it runs every step. Across
+    a surface written along another direction (a standing mug), the tip's
+    (u, v) on its layout plane.
     """
+    if self._across is not None:
+      u, v = self._across.to_layout(self.to_sheet_frame(tip[None]))[0, :2].tolist()
+      x_min, y_min, x_max, y_max = self.sheet_bounds
+      return x_min <= u <= x_max and y_min <= v <= y_max
     x, y = float(tip[0]), float(tip[1])
     if self._undo_xy is not None:
       px, py, dx, dy, cos, sin = self._undo_xy

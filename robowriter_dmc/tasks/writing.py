@@ -36,6 +36,7 @@ from robowriter_dmc.planning import layout as layout_lib
 from robowriter_dmc.planning import offset as offset_lib
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.planning import recorded_timing
+from robowriter_dmc.planning.surfaces import projection as projection_lib
 from robowriter_dmc.robots import ur5e
 from robowriter_dmc.tasks import actions
 from robowriter_dmc.tasks import faults as faults_lib
@@ -96,7 +97,8 @@ class WritingTask(composer.Task):
     self._drawing, self._file_order_plan = drawing, None
     self._layout = drawing.layout if drawing is not None else layout_lib.layout_text(
         text, area, height_m=settings.height_m, font=settings.font, wrap=settings.wrap)
-    self._ik = ik_lib.DifferentialIK(rest_pose=ur5e.REST_POSE, damping=settings.damping)
+    self._ik = ik_lib.DifferentialIK(rest_pose=episode.rest_pose(surface),
+                                     damping=settings.damping)
 
     self._arena, self._arm, self._prop, self._tool = arena, arm, prop, tool
     self._pen = tool.pen
@@ -406,6 +408,11 @@ class WritingTask(composer.Task):
     """(N, 3) world points in the sheet's (or cap's) own frame: where they are on the material."""
     return self._placement.to_sheet_frame(points)
 
+  def on_layout(self, points):
+    """(N, 2) where (N, 3) world points lie on the layout plane, in the sheet's frame: (x, y)
+    seen from above on the plane and the sphere, (u, v) across a standing mug's projection."""
+    return projection_lib.layout_points(self._surface, self.to_sheet_frame(points))
+
   def plan_polylines(self):
     """The planned pen-down polylines, (N, 3) arrays in the world frame (for the surface
     where it is planned; `expected_polylines` carries them to where it lies)."""
@@ -461,7 +468,7 @@ class WritingTask(composer.Task):
     arm = self._arm.mjcf_model.find_all("geom", exclude_attachments=True)
     self._watch = faults_lib.FaultWatch(
         physics, [*arm, *pen_body], {**self._arena.solids, **self._prop.solids},
-        self._prop.material_bounds, (ur5e.START_POSE, ur5e.REST_POSE),
+        self._prop.material_bounds, (ur5e.START_POSE, episode.rest_pose(self._surface)),
         self._kinematics.qpos_index)
     self._tip_site_id = int(physics.bind(self._pen.nib_tip_site).element_id)
     self._tool.bind(physics)

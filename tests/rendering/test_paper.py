@@ -8,6 +8,7 @@ import pytest
 from scipy import ndimage
 
 from robowriter_dmc.planning import layout
+from robowriter_dmc.planning import surfaces
 from robowriter_dmc.rendering import paper
 
 
@@ -19,7 +20,8 @@ def _paper_task(strokes):
   # A small area, so that 1 mm is wider than the narrowest line drawn.
   area = layout.WritingArea(x_min_m=-0.12, y_min_m=0.1, x_max_m=0.12, y_max_m=0.22,
                             min_base_distance_m=0.05)
-  return types.SimpleNamespace(area=area, pen_mode="vertical", plan_polylines=lambda: [],
+  return types.SimpleNamespace(area=area, surface=surfaces.Plane(), pen_mode="vertical",
+                               plan_polylines=lambda: [],
                                ink_polylines=lambda: lines,
                                ink_widths=lambda: widths)
 

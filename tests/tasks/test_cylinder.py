@@ -33,7 +33,10 @@ def _written(controller="builtin", pen="vertical", axis="x"):
                                                    ("builtin", "normal", "y"),
                                                    ("builtin", "normal", "x"),
                                                    ("builtin", "brush", "x"),
-                                                   ("builtin", "contact", "x")])
+                                                   ("builtin", "contact", "x"),
+                                                   ("builtin", "vertical", "z"),
+                                                   ("external", "vertical", "z"),
+                                                   ("builtin", "normal", "z")])
 def test_the_ink_follows_the_plan_on_the_label_and_every_check_passes(controller, pen, axis):
   env, run, figures = _written(controller, pen, axis)
   assert run.terminated and run.fault is None
@@ -50,15 +53,20 @@ def test_the_ink_follows_the_plan_on_the_label_and_every_check_passes(controller
   ink = np.concatenate(env.task.ink_polylines())
   distance = np.abs(surface.signed_distance(ink))
   assert distance.max() <= ink_lib.CONTACT_M and np.median(distance) < 2e-4
+  on_label = env.task.on_layout(ink)  # seen from above, or level from the arm on a mug
   x_min, y_min, x_max, y_max = env.task.sheet_bounds
-  assert ((ink[:, 0] >= x_min) & (ink[:, 0] <= x_max) & (ink[:, 1] >= y_min)
-          & (ink[:, 1] <= y_max)).all()
-  assert np.ptp(ink[:, 2]) > 2e-3  # it does curve: the text spans the label's band
+  assert ((on_label[:, 0] >= x_min) & (on_label[:, 0] <= x_max) & (on_label[:, 1] >= y_min)
+          & (on_label[:, 1] <= y_max)).all()
+  depth = surface.projection.to_layout(ink)[:, 2]  # along the projection
+  assert np.ptp(depth) > 2e-3  # it does curve: the text spans the label's band
+  record = env.task.tip_record()
+  inking = record["pen_down"].astype(bool) & (record["ink_width"] > 0)
+  if pen == "vertical":  # along the projection: down on a bottle, level into a mug
+    np.testing.assert_allclose(record["pen_axis"][inking], np.broadcast_to(
+        surface.projection.d, (inking.sum(), 3)), atol=0.02)
   if pen in ("normal", "brush"):  # the pen along the normal while it writes
-    record = env.task.tip_record()
-    down = record["pen_down"].astype(bool) & (record["ink_width"] > 0)
-    normals = surface.normal(record["tip"][down])
-    cosine = -(record["pen_axis"][down] * normals).sum(axis=1)
+    normals = surface.normal(record["tip"][inking])
+    cosine = -(record["pen_axis"][inking] * normals).sum(axis=1)
     assert np.degrees(np.arccos(np.clip(cosine, -1, 1))).max() < 2.0
 
 
@@ -86,7 +94,8 @@ def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
   env = _written()[0]
   settings = env.task.settings
   assert (settings.surface, settings.radius_m, settings.convex, settings.axis,
-          settings.length_m) == ("cylinder", 0.04, True, "x", 0.2)
+          settings.length_m) == ("cylinder", 0.04, True, "x", None)
+  assert env.task.surface.length_m == 0.2  # the bottle's label; a mug's is 0.1
   # The band the pen can write in: 60 degrees either side of the top, less the margin.
   area = env.task.area
   assert area.y_max_m - area.y_min_m == pytest.approx(2 * 0.04 * np.sin(np.radians(60)))
@@ -111,6 +120,9 @@ def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
     (dict(surface="cylinder", surface_offset=(0, 0, 0, 0.1)), "keeps its axis"),
     (dict(surface="cylinder", surface_offset=(0, 0, 0, 0, 0.01)), "radius"),
     (dict(surface="torus"), "surface"),
+    (dict(surface="cylinder", axis="z", contact=True), "standing mug"),
+    (dict(surface="cylinder", axis="z", length=0.2), "at most 0.12 m"),
+    (dict(surface="cylinder", axis="z", text="Hello World, UR5e!"), "wrap=True"),
 ])
 def test_bad_options_are_a_value_error_before_anything_runs(kwargs, words):
   with pytest.raises(ValueError, match=words):

@@ -122,3 +122,26 @@ class Projection:
 
 
 DOWN = Projection()
+
+
+def of(surface):
+  """The `Projection` a surface is written along: its own, or straight down (the plane, the
+  sphere)."""
+  return getattr(surface, "projection", DOWN)
+
+
+def lift_direction(surface):
+  """(3,) the unit direction the pen lifts in off `surface`: against its projection, -d."""
+  return -of(surface).d
+
+
+def layout_points(surface, points):
+  """(N, 2) layout points (u, v) of (N, 3) world points: where they lie on the layout plane.
+
+  Straight down this is the points' (x, y), taken as they are (no arithmetic:
+  the plane's and the sphere's plans stay bit for bit).
+  """
+  projection = of(surface)
+  if projection.is_down and projection.origin == (0.0, 0.0, 0.0):
+    return np.asarray(points)[:, :2]
+  return projection.to_layout(points)[:, :2]
