@@ -41,7 +41,7 @@ student-notebooks: setup
 
 # The benchmarks (not timed tests): bench-only packages, then the tables of
 # docs/motion.md, docs/control.md, docs/contact.md, docs/fonts.md, docs/drawings.md,
-# docs/handwriting.md and README.md.
+# docs/handwriting.md, docs/surfaces.md and README.md.
 bench: setup
 	$(BIN)/pip install --quiet --disable-pip-version-check -r bench/environment.txt
 	$(BIN)/python bench/tasks.py
@@ -56,6 +56,7 @@ bench: setup
 	$(BIN)/python bench/drawings.py
 	$(BIN)/python bench/inkml_read.py
 	$(BIN)/python bench/handwriting.py
+	$(BIN)/python bench/surfaces.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis .ruff_cache
