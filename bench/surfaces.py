@@ -3,9 +3,10 @@
     MUJOCO_GL=egl .venv/bin/python bench/surfaces.py [--json out/bench_surfaces.json]
         [--pictures out/surfaces]
 
-"Hello World, UR5e!" is written on four surfaces: the bottle lying down
+"Hello World, UR5e!" is written on five surfaces: the bottle lying down
 (`plane_text`, surface="cylinder", 4 cm), the bottle pointing at the arm
-(axis="y", 6 cm radius, 30 cm label: the text round it), the sphere's bowl
+(axis="y", 6 cm radius, 30 cm label: the text round it), the mug standing
+(axis="z", written level from the arm, in three lines), the sphere's bowl
 (`sphere_text`) and its ball (convex=True); each with the vertical pen, the
 pen along the normal (pen="normal") and the sprung nib (contact=True), the
 built-in controller, no rendering, on one core.
@@ -52,6 +53,8 @@ _CASES = (
     ("bottle lying down, 4 cm", "plane_text", {"surface": "cylinder"}),
     ("bottle, axis y, 6 cm, 30 cm label", "plane_text",
      {"surface": "cylinder", "axis": "y", "radius": 0.06, "length": 0.3}),
+    ("mug standing, 4 cm, 10 cm label (wrap)", "plane_text",
+     {"surface": "cylinder", "axis": "z", "wrap": True}),
     ("sphere, bowl", "sphere_text", {}),
     ("sphere, ball (convex)", "sphere_text", {"convex": True}),
 )
@@ -100,9 +103,12 @@ def unrolled(task, polylines):
 
 
 def _cer(polylines, height_m):
-  """Tesseract's reading of polylines (English) and its character error rate against TEXT."""
+  """Tesseract's reading of polylines (English) and its character error rate against TEXT.
+
+  Spaces and line breaks count alike: a wrapped text's lines are its words.
+  """
   read = ocr.read_ink(polylines, height_m, languages="eng") if polylines else ""
-  return read, edit_distance(read, TEXT) / len(TEXT)
+  return read, edit_distance(" ".join(read.split()), TEXT) / len(TEXT)
 
 
 def pen_axis_max_deg(task):
@@ -223,7 +229,7 @@ def main():
              if "refused" in row]
   misread = [f"{row['case']}, {row['mode']}: the ink read {row['read']!r}, the plan "
              f"{row['plan_read']!r}" for row in rows
-             if {row.get("read", TEXT), row.get("plan_read", TEXT)} != {TEXT}]
+             if row.get("cer", 0.0) or row.get("plan_cer", 0.0)]
   failed = [f"{row['case']}, {row['mode']}: {', '.join(row['failed'])}"
             + (f" (fault: {row['fault']})" if row["fault"] else "") for row in rows
             if row.get("failed")]

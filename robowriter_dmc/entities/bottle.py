@@ -36,9 +36,10 @@ _GRID_ALONG, _GRID_ROUND = 21, 24
 # leave a 4 cm bottle a 3 cm band), m.
 _MARGIN_M = 0.004
 # A mug stands this much farther from the arm than a bottle lies (its pen, 12 cm long, points
-# at it level from the arm's side), and its label starts this high above the desk, m.
+# at it level from the arm's side), and its label starts this high above the desk: clear of
+# the wrist, whose housing reaches 45 mm round the level pen's axis, m.
 _MUG_BEYOND_M = 0.15
-_MUG_FOOT_M = 0.01
+_MUG_FOOT_M = 0.05
 # The labels' lengths by default, and the tallest a mug's may be, m: the arm leaves a taller
 # mug's label sweeping the pen through its top.
 _BOTTLE_LENGTH_M, _MUG_LENGTH_M, _MUG_MAX_LENGTH_M = 0.2, 0.1, 0.12
