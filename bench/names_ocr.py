@@ -28,18 +28,8 @@ from tests import names
 _SIMULATED = (("Nguyễn Thị Ánh", "vie"), ("Ελένη Дмитрий", "ell+rus"), ("Zoë Łukasz", "pol+fra"))
 
 
-def _edit_distance(a, b):
-  row = np.arange(len(b) + 1)
-  for i, char in enumerate(a, 1):
-    previous, row = row, row.copy()
-    row[0] = i
-    for j, other in enumerate(b, 1):
-      row[j] = min(previous[j] + 1, row[j - 1] + 1, previous[j - 1] + (char != other))
-  return int(row[-1])
-
-
 def _report(kind, text, languages, read):
-  errors = _edit_distance(read, text)
+  errors = ocr.edit_distance(read, text)
   print(f"{kind:9} {languages:8} {text:24} read {read!r:28} CER {errors / len(text):.3f}")
   return errors, len(text)
 

@@ -73,17 +73,6 @@ _COLUMNS = (
     ("pen_axis_max_deg", "pen axis vs normal max deg", "{:.1f}"), ("checks", "checks", "{}"))
 
 
-def edit_distance(a, b):
-  """The Levenshtein distance between two strings (insertions, deletions, substitutions)."""
-  row = np.arange(len(b) + 1)
-  for i, char in enumerate(a, 1):
-    previous, row = row, row.copy()
-    row[0] = i
-    for j, other in enumerate(b, 1):
-      row[j] = min(previous[j] + 1, row[j - 1] + 1, previous[j - 1] + (char != other))
-  return int(row[-1])
-
-
 def unrolled(task, polylines):
   """Polylines on the surface laid back on the writing area's plane: (N, 2) (u, v) arrays, m.
 
@@ -108,7 +97,7 @@ def _cer(polylines, height_m):
   Spaces and line breaks count alike: a wrapped text's lines are its words.
   """
   read = ocr.read_ink(polylines, height_m, languages="eng") if polylines else ""
-  return read, edit_distance(" ".join(read.split()), TEXT) / len(TEXT)
+  return read, ocr.edit_distance(" ".join(read.split()), TEXT) / len(TEXT)
 
 
 def pen_axis_max_deg(task):

@@ -1,10 +1,11 @@
-"""A bottle lying on the desk, its label the written part of a cylinder.
+"""A bottle lying on the desk, or a mug standing on it: its label the written part of a cylinder.
 
 The bottle is a MuJoCo cylinder, solid and smooth (it is what the arm must
-not run into, and what a sprung nib touches); the label wrapped round its top
-is a thin shell generated as a mesh over the label's area (`sphere_cap.cap_mesh`
-serves any surface that projects down), only seen. The desk under it is the
-plane tasks' wood.
+not run into, and what a sprung nib touches); the label wrapped round it is
+a thin shell generated as a mesh over the label's layout area
+(`sphere_cap.cap_mesh` serves any surface with `project` and `normal`), only
+seen. A lying bottle is written from above; a standing mug level from the
+arm, along +y. The desk under it is the plane tasks' wood.
 """
 
 import math

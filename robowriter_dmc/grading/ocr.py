@@ -113,3 +113,15 @@ def read_ink(polylines, cap_height_m, languages=_LANGUAGES, widths=None):
               for scale in _VOTING_SCALES]
   # Ties go to the reading seen first, at the smaller scale.
   return collections.Counter(readings).most_common(1)[0][0]
+
+
+def edit_distance(a, b):
+  """The Levenshtein distance between two strings: the fewest insertions, deletions and
+  substitutions that make one the other (a reading's errors against its text)."""
+  row = np.arange(len(b) + 1)
+  for i, char in enumerate(a, 1):
+    previous, row = row, row.copy()
+    row[0] = i
+    for j, other in enumerate(b, 1):
+      row[j] = min(previous[j] + 1, row[j - 1] + 1, previous[j - 1] + (char != other))
+  return int(row[-1])

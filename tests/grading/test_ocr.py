@@ -120,3 +120,9 @@ def test_the_brush_reads_back_as_well_as_the_pen():
             for name, read in (("pen", pen), ("brush", brush))}
   assert ratios["pen"] >= 0.75
   assert ratios["brush"] >= ratios["pen"] - 1.5 / len(text), ratios  # a character at most
+
+
+@pytest.mark.parametrize("a, b, distance", [("kitten", "sitting", 3), ("UR5e", "URSe", 1),
+                                            ("", "abc", 3), ("same", "same", 0)])
+def test_edit_distance_counts_the_fewest_edits(a, b, distance):
+  assert ocr.edit_distance(a, b) == ocr.edit_distance(b, a) == distance
