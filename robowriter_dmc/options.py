@@ -185,8 +185,9 @@ OPTIONS = (
            document=True),
     # On what.
     Option("surface", CHOICE, "what is written on: the desk's sheet, a sphere (a bowl, or a "
-           "ball with convex), or a cylinder's label (a bottle lying on the desk; axis, length) "
-           "(default: the task's own, plane or sphere)", choices=SURFACES),
+           "ball with convex), or a cylinder's label (a bottle lying on the desk, or a mug "
+           "standing; axis, length) (default: the task's own, plane or sphere)",
+           choices=SURFACES),
     Option("radius", NUMBER, "the sphere's or the cylinder's radius (default "
            f"{SURFACE_DEFAULTS[SPHERE]['radius_m']} m, at least {RADIUS_RANGES_M[SPHERE][0]}; "
            f"a cylinder's {SURFACE_DEFAULTS[CYLINDER]['radius_m']} m, "
