@@ -6,7 +6,10 @@ from hypothesis.extra import numpy as hnp
 import numpy as np
 import pytest
 
+from robowriter_dmc.planning import layout as layout_lib
+from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.planning import surfaces
+from robowriter_dmc.planning.surfaces import projection as projection_lib
 
 _directions = hnp.arrays(np.float64, 3, elements=st.floats(-1, 1, allow_nan=False)).filter(
     lambda d: np.linalg.norm(d) > 1e-3)
@@ -57,3 +60,31 @@ def test_steepness_is_the_angle_from_facing_the_pen_and_its_check_says_where():
   with pytest.raises(ValueError, match=r"cylinder is 90.0 degrees steep at layout point "
                      r"\(0.2000, 0.3000\).*60"):
     down.check_steepness([[0, 0], [0, 0.1], [0.2, 0.3]], normals, "cylinder")
+
+
+_MUG = surfaces.Cylinder(centre=(0.0, 0.5, 0.2), axis="z", radius_m=0.04, length_m=0.1,
+                         projection=surfaces.Projection((0.0, 1.0, 0.0)))
+
+
+def test_points_on_the_layout_plane_are_xy_from_above_and_uv_along_another_projection():
+  points = np.array([[0.01, 0.46, 0.18], [-0.02, 0.47, 0.22]])
+  below = projection_lib.layout_points(surfaces.Plane(), points)
+  assert np.array_equal(below, points[:, :2])  # from above: the very numbers, no arithmetic
+  np.testing.assert_allclose(projection_lib.layout_points(_MUG, points), points[:, [0, 2]])
+  np.testing.assert_array_equal(projection_lib.lift_direction(surfaces.Plane()), [0, 0, 1])
+  np.testing.assert_array_equal(projection_lib.lift_direction(_MUG), [0, -1, 0])
+
+
+def test_strokes_on_a_surface_written_level_lift_back_along_its_projection():
+  area = layout_lib.WritingArea(x_min_m=-0.03, y_min_m=0.16, x_max_m=0.03, y_max_m=0.24,
+                                margin_m=0.0, min_base_distance_m=0.0)
+  moves = plan_lib.plan_strokes(layout_lib.layout_text("Hi", area), _MUG, lift_m=0.05)
+  for move in moves:
+    depth = _MUG.projection.to_layout(move.points)[:, 2] - _MUG.projection.to_layout(
+        _MUG.project(projection_lib.layout_points(_MUG, move.points)))[:, 2]
+    if move.pen_down:  # on the mug's side
+      np.testing.assert_allclose(_MUG.signed_distance(move.points), 0.0, atol=1e-9)
+    else:  # between it and 5 cm back toward the arm, never beyond
+      assert (depth >= -0.05 - 1e-9).all() and (depth <= 1e-9).all()
+  last = moves[-1].points
+  np.testing.assert_allclose(last[-1] - last[0], [0.0, -0.05, 0.0], atol=1e-9)
