@@ -23,8 +23,9 @@ from robowriter_dmc.planning import layout
 from robowriter_dmc.planning import offset as offset_lib
 from robowriter_dmc.planning import plan
 
-# What a value is. NUMBERS is a tuple of numbers (the surface offset).
-FLAG, NUMBER, CHOICE, TEXT, NUMBERS = "flag", "number", "choice", "text", "numbers"
+# What a value is. NUMBERS is a tuple of numbers (the surface offset); a MESH is a mesh
+# file's path, or a `trimesh.Trimesh` already read.
+FLAG, NUMBER, CHOICE, TEXT, NUMBERS, MESH = "flag", "number", "choice", "text", "numbers", "mesh"
 # The task families, by the suite's tags: what is written, and on what.
 NAME, TEXT_TASKS, DRAWING, HANDWRITING = "name", "text", "drawing", "handwriting"
 PLANE, SPHERE = "plane", "sphere"
@@ -53,7 +54,7 @@ class Option:
 
   Attributes:
     name: its keyword in `task_kwargs` (and, with "-" for "_", its flag).
-    kind: FLAG, NUMBER, CHOICE, TEXT or NUMBERS.
+    kind: FLAG, NUMBER, CHOICE, TEXT, NUMBERS or MESH.
     help: what it does, in words, for the help text and the flags.
     default: the value when it is not given (None: the task decides, e.g.
       the cap height that fits).
@@ -91,6 +92,12 @@ class Option:
   document: bool = False
 
   @property
+  def names_a_file(self):
+    """Whether a roster's cell for it may be a file's path (a document or a mesh): relative to
+    the roster's folder, and the file's contents part of the run's spec."""
+    return self.document or self.kind == MESH
+
+  @property
   def flag(self):
     """The command line's flag, e.g. "--pen-force"."""
     return "--" + self.name.replace("_", "-")
@@ -107,7 +114,9 @@ class Option:
       if self.document and isinstance(value, os.PathLike):  # a file's path as a Path
         value = os.fspath(value)
       return checked.string(self.name, value, self.accepted)
-    return value  # NUMBERS: checked with the surface it moves (`_surface_offset`)
+    if self.kind == MESH:
+      return _mesh(value)
+    return value  # NUMBERS: checked with what they move or point (`_surface_offset`, ...)
 
   def from_text(self, text):
     """The value a command-line word or a roster cell `text` spells, or a ValueError."""
@@ -146,20 +155,25 @@ class Option:
     elif self.kind == CHOICE:
       takes = " | ".join(repr(c) for c in self.choices)
     else:
-      takes = {FLAG: "True | False", TEXT: "a string", NUMBERS: "numbers"}[self.kind]
+      takes = {FLAG: "True | False", TEXT: "a string", NUMBERS: "numbers",
+               MESH: "an STL, OBJ or PLY file's path"}[self.kind]
     default = "" if self.default is None else f", default {self.default!r}"
     return f"{self.name} ({takes}{default}): {self.help}"
 
 
 # The surfaces, and what each takes besides the plane's nothing: its options' defaults (by
 # `TaskSettings` field) and its radii, m.
-CYLINDER = "cylinder"
-SURFACES = (PLANE, SPHERE, CYLINDER)
+CYLINDER, MESH_SURFACE = "cylinder", "mesh"
+SURFACES = (PLANE, SPHERE, CYLINDER, MESH_SURFACE)
 SURFACE_DEFAULTS = {
     SPHERE: dict(radius_m=1.3, convex=False),
     # A bottle lying across the desk; its label's length is the bottle's or the mug's
     # (`entities.bottle.label_length_m`).
     CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=None),
+    # A mesh stands on the desk under the writing area's centre, written from above
+    # (`entities.mesh_prop.resting_on`); `mesh` is required.
+    MESH_SURFACE: dict(mesh=None, mesh_scale=1.0, mesh_yaw_rad=0.0, mesh_position=None,
+                       project_along=None),
 }
 RADIUS_RANGES_M = {
     SPHERE: (0.85, 100.0),  # at least the arm's reach, so the area fits on it; a near-plane
@@ -186,7 +200,8 @@ OPTIONS = (
     # On what.
     Option("surface", CHOICE, "what is written on: the desk's sheet, a sphere (a bowl, or a "
            "ball with convex), or a cylinder's label (a bottle lying on the desk, or a mug "
-           "standing; axis, length) (default: the task's own, plane or sphere)",
+           "standing; axis, length), or a triangle mesh (mesh, its pose and scale, "
+           "project_along) (default: the task's own, plane or sphere)",
            choices=SURFACES),
     Option("radius", NUMBER, "the sphere's or the cylinder's radius (default "
            f"{SURFACE_DEFAULTS[SPHERE]['radius_m']} m, at least {RADIUS_RANGES_M[SPHERE][0]}; "
@@ -202,6 +217,18 @@ OPTIONS = (
     Option("length", NUMBER, "the cylinder's written length along its axis: its label "
            "(default 0.2 m lying, 0.1 m standing; a mug at most 0.12 m)", None, 0.02, 0.9,
            unit="m", field="length_m"),
+    Option("mesh", MESH, "the mesh written on: an STL, OBJ or PLY file (or a trimesh.Trimesh), "
+           "its faces turned toward the pen; e.g. surfaces.shapes.vase() saved as an STL"),
+    Option("mesh_scale", NUMBER, "the mesh file's metres per unit: 0.001 for millimetres "
+           "(default 1)", None, 1e-4, 100.0, low_inclusive=False),
+    Option("mesh_yaw", NUMBER, "the mesh's turn about the vertical, before it is placed "
+           "(default 0)", None, -math.pi, math.pi, unit="rad", field="mesh_yaw_rad"),
+    Option("mesh_position", NUMBERS, "(x, y, z), m: where the bottom of the mesh's bounding "
+           "box stands, at its middle (default: on the desk under the writing area's centre, "
+           "or beyond it when written level)"),
+    Option("project_along", NUMBERS, "(x, y, z): the direction the text is projected along "
+           "onto the mesh, the way the pen approaches (default straight down, (0, 0, -1); "
+           "(0, 1, 0): level, away from the arm, onto a standing vase's side)"),
     # How.
     Option("controller", CHOICE, "'builtin': the built-in controller writes and the action "
            "offsets its joint targets; 'external': the action is the joint velocities",
@@ -274,6 +301,9 @@ class TaskSettings:
     radius_m, convex: the sphere's or the cylinder's (their defaults filled
       in); None on the plane.
     axis, length_m: the cylinder's; None on another surface.
+    mesh, mesh_scale, mesh_yaw_rad, mesh_position, project_along: the
+      mesh's (a path or a `trimesh.Trimesh`; (x, y, z) tuples or None);
+      None on another surface.
     controller, timing, pen, font, height_m, width_m, wrap, damping: how it
       is written.
     timing_params: the timing policy's parameters that were given, by
@@ -293,6 +323,11 @@ class TaskSettings:
   convex: Optional[bool]
   axis: Optional[str]
   length_m: Optional[float]
+  mesh: object
+  mesh_scale: Optional[float]
+  mesh_yaw_rad: Optional[float]
+  mesh_position: Optional[tuple]
+  project_along: Optional[tuple]
   controller: str
   timing: str
   pen: str
@@ -365,9 +400,53 @@ def _check_surface(given, surface):
   if "radius" in given:
     low, high = RADIUS_RANGES_M[surface]
     checked.real(f"a {surface}'s radius", given["radius"], low, high, unit="m")
+  if surface == MESH_SURFACE:
+    if "mesh" not in given:
+      raise ValueError("surface='mesh' takes mesh=, an STL, OBJ or PLY file's path (or a "
+                       "trimesh.Trimesh); e.g. robowriter_dmc.planning.surfaces.shapes.vase()")
+    for name in ("mesh_position", "project_along"):
+      if name in given:
+        given[name] = _three_numbers(name, given[name])
+    if "project_along" in given:
+      _check_project_along(given["project_along"])
   if given.get("locate") and surface != PLANE:
     raise ValueError(f"locate='camera' finds the desk's sheet: it takes surface='plane', "
                      f"not {surface!r}")
+
+
+def _mesh(value):
+  """A MESH option's value: a file's path as a string, or a `trimesh.Trimesh` as it is.
+
+  The file is read, and the mesh checked, with the surface
+  (`surfaces.load_mesh`): its messages name the file and the problem.
+  """
+  if isinstance(value, os.PathLike):
+    value = os.fspath(value)
+  if isinstance(value, str):
+    if not value.strip():
+      raise ValueError("mesh takes an STL, OBJ or PLY file's path, got an empty string")
+    return value
+  if type(value).__name__ == "Trimesh":  # not importing trimesh (0.9 s) to ask
+    return value
+  raise ValueError(f"mesh takes an STL, OBJ or PLY file's path or a trimesh.Trimesh, got "
+                   f"{type(value).__name__} {value!r:.80}")
+
+
+def _three_numbers(name, value):
+  """`value` as a tuple of three finite floats, or a ValueError naming `name`."""
+  if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
+    raise ValueError(f"{name} takes three numbers (x, y, z), got {value!r}")
+  return tuple(checked.real(f"{name}'s {axis}", v, -10.0, 10.0) for axis, v in zip("xyz", value))
+
+
+def _check_project_along(direction):
+  """A ValueError unless `direction` points the pen down or level (not up, not nowhere)."""
+  length = math.sqrt(sum(c * c for c in direction))
+  if not length > 1e-9:
+    raise ValueError(f"project_along must be a non-zero direction (x, y, z), got {direction}")
+  if direction[2] / length > math.sin(math.radians(5.0)):
+    raise ValueError(f"project_along={direction} points up: the pen writes downward or level "
+                     f"(z <= 0), e.g. (0, 0, -1) from above or (0, 1, 0) away from the arm")
 
 
 def _check_together(given):
@@ -407,7 +486,8 @@ def _surface_offset(value, sphere):
 
 
 def inlined(kwargs):
-  """`kwargs` with each document option given as a file's path given as the document itself.
+  """`kwargs` with each document option given as a file's path given as the document itself,
+  and a mesh's file as the `trimesh.Trimesh` read from it.
 
   A policy's mirror of the task is loaded with these: its sandbox sees none
   of the grader's files, and it must plan exactly what the grader planned.
@@ -420,6 +500,10 @@ def inlined(kwargs):
   result = dict(kwargs)
   for name, value in kwargs.items():
     option = BY_NAME.get(name)
+    if option and option.kind == MESH and isinstance(value, (str, os.PathLike)):
+      from robowriter_dmc.planning import surfaces  # trimesh, with a mesh only
+      result[name] = surfaces.load_mesh(value)  # what the grader read, as it read it
+      continue
     if option and option.document and isinstance(value, os.PathLike):
       value = os.fspath(value)
     if option and option.document and isinstance(value, str) and (
@@ -452,7 +536,9 @@ def add_arguments(parser):
     elif option.kind == NUMBER:
       parser.add_argument(option.flag, type=float, help=help_)
     else:
-      metavar = "DX,DY,DZ,YAW[,DR]" if option.kind == NUMBERS else None
+      metavar = None
+      if option.kind == NUMBERS:
+        metavar = "DX,DY,DZ,YAW[,DR]" if option.name == "surface_offset" else "X,Y,Z"
       parser.add_argument(option.flag, metavar=metavar, help=help_)
 
 

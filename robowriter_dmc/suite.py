@@ -24,6 +24,7 @@ from robowriter_dmc import dm_control_compat
 from robowriter_dmc import options
 from robowriter_dmc.entities import arena as arena_lib
 from robowriter_dmc.entities import bottle
+from robowriter_dmc.entities import mesh_prop
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
@@ -139,7 +140,7 @@ def _checked_environment_kwargs(environment_kwargs):
 
 class _Surface(typing.NamedTuple):
   """What a surface's factory makes: the surface, the prop that carries it, its jitter, its area."""
-  surface: object  # a `surfaces.Plane`, `surfaces.Sphere` or `surfaces.Cylinder`
+  surface: object  # a `surfaces.Plane`, `Sphere`, `Cylinder` or `MeshSurface`
   prop: object  # an `entities.surface_prop.SurfaceProp`
   jitter_bounds: tuple  # `surface_jitter`'s bounds (dx, dy, dz, yaw, dr), m and rad
   area: layout_lib.WritingArea  # where the ink goes, on the layout plane
@@ -180,7 +181,22 @@ def _bottle(settings):
                   offset_lib.CYLINDER_JITTER, area)
 
 
-_SURFACE_PARTS = {options.PLANE: _desk, options.SPHERE: _sphere_cap, options.CYLINDER: _bottle}
+def _mesh(settings):
+  """The mesh standing on the desk under the writing area's centre (or beyond it, written
+  level), and its label's area: the largest part of it the pen can write."""
+  projection = (surfaces.Projection(settings.project_along) if settings.project_along else
+                surfaces.DOWN)
+  surface = mesh_prop.resting_on(settings.mesh, _WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
+                                 scale=settings.mesh_scale, yaw_rad=settings.mesh_yaw_rad,
+                                 position=settings.mesh_position, projection=projection)
+  area = mesh_prop.label_area(surface, settings.pen, _WRITE_HEIGHT_M)
+  return _Surface(surface, mesh_prop.MeshProp(surface, mesh_prop.label_bounds(area),
+                                              _WRITE_HEIGHT_M, contact=settings.contact),
+                  offset_lib.MESH_JITTER, area)
+
+
+_SURFACE_PARTS = {options.PLANE: _desk, options.SPHERE: _sphere_cap, options.CYLINDER: _bottle,
+                  options.MESH_SURFACE: _mesh}
 
 
 def _tags(task_name):

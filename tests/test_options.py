@@ -14,7 +14,7 @@ from robowriter_dmc.grading import roster
 
 # A value each kind of option takes on the command line, and what the task then holds.
 _WORDS = {options.FLAG: None, options.NUMBER: "0.03", options.TEXT: "Hi", options.NUMBERS:
-          "0.01,0,0,0"}
+          "0.01,0,0,0", options.MESH: "vase.stl"}
 
 
 def test_every_option_fills_one_settings_field_and_every_field_has_its_option():
@@ -58,7 +58,7 @@ def test_an_option_of_other_tasks_names_the_tasks_that_take_it(task_name, option
 def test_the_help_lists_what_each_task_takes_and_no_more():
   plane, sphere = options.help_text(("plane", "text")), options.help_text(("sphere", "name"))
   assert "locate (" in plane and "locate (" not in sphere
-  assert "surface ('plane' | 'sphere' | 'cylinder')" in plane and "surface (" in sphere
+  assert "surface ('plane' | 'sphere' | 'cylinder' | 'mesh')" in plane and "surface (" in sphere
   assert "the sphere's or the cylinder's radius (default 1.3 m, at least 0.85" in sphere
   assert "radius (" in plane and "axis (" in plane  # surface="cylinder" on any task
   assert "pen_force (in [0.2, 1.8] N, default 1.0)" in plane
@@ -107,7 +107,8 @@ def test_every_option_is_a_roster_column_and_a_cell_runs_as_its_flag(tmp_path):
   # The cells, passed to `robowriter run` as the roster passes them, are the options they spell
   # (a document's file, beside the roster as a policy's file is).
   assert _parsed(row.run_arguments()) == {
-      o.name: str(tmp_path / c) if o.document else o.from_text(c) for o, c in zip(columns, cells)}
+      o.name: str(tmp_path / c) if o.names_a_file else o.from_text(c)
+      for o, c in zip(columns, cells)}
 
 
 def test_a_bad_cell_makes_its_row_bad_in_the_options_words(tmp_path):

@@ -16,19 +16,12 @@ import numpy as np
 
 from robowriter_dmc import dm_control_compat
 from robowriter_dmc.entities import assets
-from robowriter_dmc.entities import pen
+from robowriter_dmc.entities import contact_patch
 from robowriter_dmc.entities import surface_prop
 
 # Vertices along x and y: at 1.3 m radius a 25 mm grid sags 60 um between
 # vertices, far below what a picture shows.
 _GRID = (41, 25)
-# Half the side of the tangent patch the nib touches, m, and where it waits.
-_PATCH_HALF_M = 0.01
-_PARKED = np.array([0.0, 0.0, -10.0])
-# How far the patch's top may drop below the sphere under the nib before it is
-# laid again: a tangent plane d away from its point lies d^2 / 2R under the
-# sphere (1 um: every 1.6 mm of the nib's way at 1.3 m radius), m.
-_PATCH_SAG_M = 1e-6
 # A tile's face toward the sphere's centre is concave (the bowl's written face, the ball's
 # underside) and a convex tile's face there is flat: it lies up to this far inside the shell, m.
 _TILE_SAG_M = 0.0015
@@ -122,11 +115,8 @@ def _tile_rays(surface, bounds, grid):
 class SphereCap(surface_prop.SurfaceProp):
   """A visual spherical cap over the writing area; with `contact`, a patch of it to touch.
 
-  A heightfield's triangles make the nib's contact hop between them (one
-  contact, then two), and the nib chatters (docs/contact.md has the
-  figures). What the nib touches instead is a small box kept tangent to the
-  sphere under it (`follow`), moved each step as a mocap body: the sphere's
-  exact height and normal where the nib is, and one smooth contact.
+  What the nib touches is a `contact_patch.ContactPatch`, kept tangent to
+  the sphere under it (`follow`).
 
   The mesh is built for the nominal sphere; `place` moves it rigidly, and
   with a radius change rewrites its vertices for the re-curved sphere.
@@ -153,10 +143,8 @@ class SphereCap(surface_prop.SurfaceProp):
       self._tile_geoms.append(self._body.add("geom", name=f"solid_{k}", type="mesh", group=3,
                                              mesh=self._tile_meshes[-1], rgba=(0, 0, 0, 0)))
     self._solids = {"the ball" if surface.convex else "the bowl": self._tile_geoms}
-    self._contact, self._patch_body = contact, None
-    self._patch_physics = self._patch_data = self._patch_mocap = None
-    # The surface and (x, y) the patch was laid at; None: parked.
-    self._laid_on = self._laid_xy = None
+    self._patch = contact_patch.ContactPatch(
+        "sphere_cap_patch", 1.0 / surface.radius_m) if contact else None
 
   def place(self, physics, offset, pivot_xy):
     """Moves the cap by `offset` (an `offset.SurfaceOffset`), re-curving its mesh for `dr_m`.
@@ -189,62 +177,6 @@ class SphereCap(surface_prop.SurfaceProp):
         ctx.call(mujoco.mjr_uploadMesh, physics.model.ptr, contexts.mujoco.ptr,
                  int(physics.bind(self._mesh).element_id))
 
-  def attach_to(self, arena):
-    """Attaches the cap to `arena`, and with `contact` its patch straight under the world.
-
-    Mocap bodies must be children of the world body, and an entity's bodies
-    hang from its attachment frame: the patch goes into the arena's own model.
-    """
-    arena.attach(self)
-    if self._contact:
-      body = arena.mjcf_model.worldbody.add("body", name="sphere_cap_patch", mocap=True)
-      body.add("geom", name="sphere_cap_patch", type="box", size=(_PATCH_HALF_M,) * 3,
-               pos=(0, 0, -_PATCH_HALF_M), contype=0, conaffinity=pen.NIB_CONTYPE,
-               solref=pen.CONTACT_SOLREF, solimp=pen.CONTACT_SOLIMP, condim=pen.CONTACT_CONDIM,
-               group=3, rgba=(0, 0, 0, 0))
-      self._patch_body = body
-
-  @property
-  def follows(self):
-    return self._patch_body is not None
-
-  def initialize_episode(self, physics, random_state):
-    """Parks the contact patch (the arm starts far above the cap)."""
-    del random_state
-    if self._patch_body is not None:
-      physics.bind(self._patch_body).mocap_pos = _PARKED
-      self._laid_on = None
-
-  def follow(self, physics, surface, point, distance_m, on_cap):
-    """Puts the contact patch tangent to `surface` (where the sphere lies) under `point`.
-
-    It is laid again once the nib has gone so far that its top would lie more
-    than `_PATCH_SAG_M` under the sphere. Away from the cap (`on_cap` False)
-    or far above or below the surface, the patch is parked out of reach: there
-    is no sphere to touch there. `distance_m` is `surface.signed_distance(point)`.
-    """
-    if self._patch_body is None:
-      return
-    if self._patch_physics is not physics:  # it runs every step: bind once
-      self._patch_physics = physics
-      self._patch_data = physics.data.ptr
-      self._patch_mocap = int(physics.bind(self._patch_body).mocapid)
-    data, mocap = self._patch_data, self._patch_mocap
-    if not on_cap or not -_PATCH_HALF_M < distance_m < _PATCH_HALF_M:
-      if self._laid_on is not None:
-        data.mocap_pos[mocap] = _PARKED
-        self._laid_on = None
-      return
-    x, y = float(point[0]), float(point[1])
-    if surface is self._laid_on:
-      lx, ly = self._laid_xy
-      if (x - lx)**2 + (y - ly)**2 < 2.0 * surface.radius_m * _PATCH_SAG_M:
-        return
-    self._laid_on, self._laid_xy = surface, (x, y)
-    top = surface.project_point(x, y)
-    data.mocap_pos[mocap] = top
-    data.mocap_quat[mocap] = _quat_from_z(*surface.normal_at(top).tolist())
-
 
 def _write_vertices(physics, meshes, geoms, vertices):
   """Writes (N, V, 3) vertices of N meshes, in their body's frame, over the compiled meshes'.
@@ -273,10 +205,3 @@ def _write_vertices(physics, meshes, geoms, vertices):
   model.geom_rbound[geoms.element_id] = np.linalg.norm(np.abs(low + high) / 2 + (high - low) / 2,
                                                        axis=1)
   return True
-
-
-def _quat_from_z(x, y, z):
-  """(w, x, y, z) of the shortest rotation taking +z to the unit vector (x, y, z)."""
-  w = 1.0 + z
-  norm = math.sqrt(w * w + x * x + y * y)
-  return (w / norm, -y / norm, x / norm, 0.0)

@@ -11,15 +11,27 @@ class SurfaceProp(composer.Entity):
   metres), `_sheet_bounds` (the same, of what takes ink), `_body` (the body
   that carries the surface: moving it moves the
   surface), and `_solids` ({what, in words: [the MJCF geoms that are its
-  solid material]}).
+  solid material]}); with a contact patch, `_patch`.
   """
 
+  # A `contact_patch.ContactPatch` a sprung nib touches, kept tangent under it (the sphere's
+  # and a mesh's, with contact); None where the nib touches the prop itself.
+  _patch = None
+
   def attach_to(self, arena):
-    """Attaches the prop to `arena`."""
+    """Attaches the prop to `arena`, and its contact patch, if any (straight under the world)."""
     arena.attach(self)
+    if self._patch is not None:
+      self._patch.attach(arena)
+
+  def initialize_episode(self, physics, random_state):
+    """Parks the contact patch, if any: the arm starts far from the surface."""
+    del random_state
+    if self._patch is not None:
+      self._patch.park(physics)
 
   def follow(self, physics, surface, point, distance_m, on_cap):
-    """Keeps what the nib touches under `point` (the sphere's patch; the desk needs nothing).
+    """Keeps the contact patch, if any, tangent to `surface` under `point`.
 
     Args:
       physics: the environment's physics.
@@ -28,11 +40,17 @@ class SurfaceProp(composer.Entity):
       distance_m: `surface.signed_distance(point)`, m.
       on_cap: whether `point` is over the material.
     """
+    if self._patch is None:
+      return
+    projection = getattr(surface, "projection", None)  # none: straight down, (u, v) = (x, y)
+    uv = point[:2] if projection is None else projection.to_layout(point[None])[0, :2]
+    self._patch.follow(physics, surface, point, (float(uv[0]), float(uv[1])), distance_m,
+                       on_cap)
 
   @property
   def follows(self):
-    """Whether `follow` has anything to do: only a sphere's contact patch moves."""
-    return False
+    """Whether `follow` has anything to do: only a contact patch moves."""
+    return self._patch is not None
 
   @property
   def body(self):

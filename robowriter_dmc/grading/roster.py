@@ -77,16 +77,15 @@ class Row:
 
     A policy file's contents are part of it (as a SHA-256), so a student's
     corrected controller is run again; so are the rubric's, so a changed
-    rubric regrades, and a drawing's file's (`svg`), so a changed drawing is
-    drawn again.
+    rubric regrades, and a drawing's or a mesh's file's (`svg`, `mesh`), so a
+    changed drawing or mesh is run again.
     """
     spec = dict(task=self.task, options=dict(sorted(self.options.items())), policy=self.policy,
                 policy_sha256=_policy_digest(self.policy),
                 rubric_sha256=self.rubric.sha256 if self.rubric else None)
-    documents = {f"{column}_sha256": _file_digest(value) for column, value in
-                 self.options.items() if options_lib.BY_NAME[column].document
-                 and not checked.is_inline_document(value)}
-    return dict(spec, **documents)  # a drawing's file, changed, is drawn again
+    files = {f"{column}_sha256": _file_digest(value) for column, value in
+             self.options.items() if _a_files_path(column, value)}
+    return dict(spec, **files)  # a drawing's or a mesh's file, changed, is run again
 
 
 def read(path):
@@ -147,6 +146,12 @@ def _policy_digest(policy):
   return _file_digest(path) if path.endswith(".py") else None
 
 
+def _a_files_path(column, value):
+  """Whether a cell `value` of the option `column` is a file's path (not a document itself)."""
+  option = options_lib.BY_NAME[column]
+  return option.names_a_file and not (option.document and checked.is_inline_document(value))
+
+
 def _file_digest(path):
   """The SHA-256 of the file at `path`, or None if there is none."""
   try:
@@ -160,7 +165,7 @@ def _row(line, cells, roster_folder, error):
   run_id, task = cells.get("id", ""), cells.get("task", "")
   options = {c: v for c, v in cells.items() if c in OPTION_COLUMNS and v}  # the header's order
   for column, value in options.items():  # a drawing's file, beside the roster as a policy's
-    if options_lib.BY_NAME[column].document and not checked.is_inline_document(value):
+    if _a_files_path(column, value):
       options[column] = os.path.join(roster_folder, value)
   policy = cells.get("policy") or None
   error = error or check_id(run_id)

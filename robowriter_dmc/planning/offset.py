@@ -23,8 +23,9 @@ from robowriter_dmc.planning import surfaces
 # no radius), and the sphere's centre and radius.
 PLANE_JITTER = (0.02, 0.02, 0.01, math.radians(5.0), 0.0)
 SPHERE_JITTER = (0.02, 0.02, 0.01, 0.0, 0.02)
-# A bottle's: its label is a few centimetres across, and it keeps its axis (no yaw).
-CYLINDER_JITTER = (0.005, 0.002, 0.002, 0.0, 0.0)
+# A bottle's: its label is a few centimetres across, and it keeps its axis (no yaw). A mesh's
+# too: the text may fill a vase's band as a bottle's label.
+CYLINDER_JITTER = MESH_JITTER = (0.005, 0.002, 0.002, 0.0, 0.0)
 # surface_offset's bounds, (bound, unit) for dx, dy, dz, yaw and dr: beyond them the text leaves
 # the sheet or the arm's reach. For dr: the point under the area's centre stays put; at the
 # smallest radius, 0.85 m, 0.80 m still spans the sheet (0.59 m from the axis to its corners),
@@ -113,7 +114,8 @@ class SurfaceOffset:
         raise ValueError(f"a plane has no radius to change: its offset takes dr_m=0, "
                          f"got dr_m={self.dr_m}")
       if self.dr_m:
-        raise ValueError(f"only a sphere's radius changes: a cylinder's offset takes dr_m=0, "
+        kind = "cylinder" if isinstance(surface, surfaces.Cylinder) else "mesh"
+        raise ValueError(f"only a sphere's radius changes: a {kind}'s offset takes dr_m=0, "
                          f"got dr_m={self.dr_m}")
       return surface
     if not self.dr_m:
@@ -125,11 +127,12 @@ class SurfaceOffset:
                                radius_m=radius + self.dr_m)
 
   def moved(self, surface, pivot_xy):
-    """The `surface` where it lies: a `Plane`, a `Sphere` or a `Cylinder` again.
+    """The `surface` where it lies: a `Plane`, a `Sphere` or a `Cylinder` again, a mesh
+    `surfaces.Shifted`.
 
     Raises:
       ValueError: for a radius change but on a sphere (see `recurved`), or a
-        yaw of a cylinder.
+        yaw of a cylinder or a mesh.
     """
     surface = self.recurved(surface, pivot_xy)
     if isinstance(surface, surfaces.Plane):
@@ -137,6 +140,12 @@ class SurfaceOffset:
     if isinstance(surface, surfaces.Cylinder) and self.yaw_rad:
       raise ValueError(f"a cylinder keeps its axis along {surface.axis}: its offset takes "
                        f"yaw=0, got yaw={self.yaw_rad}")
+    if not isinstance(surface, (surfaces.Sphere, surfaces.Cylinder)):  # a mesh
+      if self.yaw_rad:
+        raise ValueError(f"a mesh turns with mesh_yaw, not its offset: its offset takes yaw=0, "
+                         f"got yaw={self.yaw_rad}")
+      shift = (self.dx_m, self.dy_m, self.dz_m)
+      return surfaces.Shifted(surface, shift) if any(shift) else surface
     centre = self.apply(np.asarray(surface.centre, dtype=float), pivot_xy)
     return dataclasses.replace(surface, centre=tuple(float(c) for c in centre))
 

@@ -22,11 +22,12 @@ from robowriter_dmc.planning.surfaces.plane import Plane
 from robowriter_dmc.planning.surfaces.projection import DOWN
 from robowriter_dmc.planning.surfaces.projection import MAX_STEEPNESS_DEG
 from robowriter_dmc.planning.surfaces.projection import Projection
+from robowriter_dmc.planning.surfaces.shifted import Shifted
 from robowriter_dmc.planning.surfaces.sphere import Sphere
 
-__all__ = ["Cylinder", "DOWN", "MAX_MESH_BYTES", "MAX_MESH_FACES", "MAX_NORMAL_TURN_DEG_PER_MM",
-           "MAX_STEEPNESS_DEG", "MeshSurface", "Plane", "Projection", "Sphere", "chord_sag_m",
-           "load_mesh", "normal_turn_deg_per_mm", "writable_region"]
+__all__ = ["Cylinder", "DOWN", "MAX_NORMAL_TURN_DEG_PER_MM", "MAX_STEEPNESS_DEG", "Plane",
+           "Projection", "Shifted", "Sphere", "chord_sag_m", "normal_turn_deg_per_mm",
+           "writable_region"]
 
 _MESH_NAMES = ("MAX_MESH_BYTES", "MAX_MESH_FACES", "MeshSurface", "load_mesh")
 __all__ += list(_MESH_NAMES)

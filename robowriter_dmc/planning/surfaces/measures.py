@@ -69,7 +69,8 @@ def largest_rectangle(mask):
   return best[1]
 
 
-def writable_region(surface, bounds, step_m):
+def writable_region(surface, bounds, step_m,
+                    max_steepness_deg=projection_lib.MAX_STEEPNESS_DEG):
   """(u_min, v_min, u_max, v_max), m: the largest layout rectangle the pen can write, sampled.
 
   Every node of a grid of `step_m` over the rectangle, corners included,
@@ -81,6 +82,8 @@ def writable_region(surface, bounds, step_m):
       and `projection`.
     bounds: (u_min, v_min, u_max, v_max) to search, metres.
     step_m: the grid step.
+    max_steepness_deg: the steepest the surface may be, degrees: the
+      projection's limit, or less for a pen tilted along the normal.
 
   Raises:
     ValueError: if no node there is writable.
@@ -92,11 +95,10 @@ def writable_region(surface, bounds, step_m):
   _, normals = surface.cast(np.column_stack([uu.ravel(), vv.ravel()]))
   with np.errstate(invalid="ignore"):
     angles = surface.projection.steepness_rad(np.nan_to_num(normals, nan=0.0))
-  writable = ~np.isnan(normals[:, 0]) & (angles <= math.radians(
-      projection_lib.MAX_STEEPNESS_DEG))
+  writable = ~np.isnan(normals[:, 0]) & (angles <= math.radians(max_steepness_deg))
   rectangle = largest_rectangle(writable.reshape(uu.shape))
   if rectangle is None:
     raise ValueError(f"no part of the surface in layout {tuple(bounds)} faces the pen within "
-                     f"{projection_lib.MAX_STEEPNESS_DEG:g} degrees")
+                     f"{max_steepness_deg:g} degrees")
   i0, j0, i1, j1 = rectangle
   return (float(u[j0]), float(v[i0]), float(u[j1]), float(v[i1]))
