@@ -67,9 +67,10 @@ def _parse(argv):
   run.add_argument("--seed", type=int, default=0,
                    help="the environment's random seed (default 0): the same seed, the same run")
   run.add_argument("--out", default="out", help="folder for the results (default: out)")
-  run.add_argument("--cameras", default="top_down,overview",
-                   help="comma-separated cameras to take pictures with "
-                        "(default: top_down,overview)")
+  run.add_argument("--cameras",
+                   help="comma-separated cameras to take pictures with, the first also the "
+                        "video's (default: top_down,overview, and a bottle's or a mesh's own "
+                        "close-up of its label: first where the text is written level)")
   run.add_argument("--image-size", default="1280x960", help="pictures' WIDTHxHEIGHT in pixels")
   run.add_argument("--video-size", default="640x480",
                    help="the video's WIDTHxHEIGHT in pixels (default 640x480)")
@@ -241,7 +242,8 @@ def _batch(args):
 
 
 def _run(args):
-  cameras = [c.strip() for c in args.cameras.split(",") if c.strip()]
+  cameras = None if args.cameras is None else [
+      c.strip() for c in args.cameras.split(",") if c.strip()]
   try:
     image_size = _size("--image-size", args.image_size)
     video_size = _size("--video-size", args.video_size)
@@ -258,7 +260,8 @@ def _run(args):
     limits = sandbox_lib.Limits.parse(args.limits)
     seed = checked.seed(args.seed)
     env = suite.load(args.task, task_kwargs=dict(_task_kwargs(args), random=seed))
-    bundle.check_cameras(env, cameras)
+    if cameras is not None:
+      bundle.check_cameras(env, cameras)
   except (ValueError, TypeError) as error:
     print(f"robowriter: {error}", file=sys.stderr)
     return 2

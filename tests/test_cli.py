@@ -223,3 +223,17 @@ def test_fonts_fetch_from_a_tarball_refuses_one_that_is_not_the_pinned_data(tmp_
   assert cli.main(["fonts", "list", "--from", str(impostor)]) == 2
   assert "--from goes with `fonts fetch`" in capsys.readouterr().err
   assert not (tmp_path / "data").exists()
+
+
+def test_a_bottle_is_pictured_by_its_label_camera_too(tmp_path, capsys):
+  code = cli.main(["run", "plane_text", "--surface", "cylinder", "--text", "Hi", "--out",
+                   str(tmp_path), "--quiet", "--image-size", "160x120"])
+  assert code == 0
+  # From above first, then the overview, then the bottle's own camera, one file each (no folder).
+  pictures = {p.name: iio.imread(p) for p in tmp_path.glob("plane_text*.png")
+              if not p.name.endswith(("_paper.png", "_joints.png"))}
+  assert sorted(pictures) == ["plane_text.png", "plane_text_bottle_close_up.png",
+                              "plane_text_overview.png"]
+  assert all(p.shape == (120, 160, 3) for p in pictures.values())
+  assert not np.array_equal(pictures["plane_text.png"], pictures["plane_text_bottle_close_up.png"])
+  assert "plane_text_bottle_close_up.png" in capsys.readouterr().out

@@ -41,6 +41,8 @@ from robowriter_dmc.rendering import render
 from robowriter_dmc.rendering import video as video_lib
 
 DEFAULT_CAMERAS = ("top_down", "overview")
+# A prop's own camera on its label ("bottle/close_up", "mesh/close_up") ends with this.
+_CLOSE_UP = "/close_up"
 
 # A bundle's files by role, for a task named TASK: what follows TASK in the name, or the whole
 # name of a file named the same for every task.
@@ -69,7 +71,7 @@ def file_name(task_name, role, camera=None):
   if camera is not None:
     if role != "picture":
       raise ValueError(f"only a picture is per camera, got the camera {camera!r} for {role!r}")
-    return f"{task_name}_{camera}.png"
+    return f"{task_name}_{camera.replace('/', '_')}.png"  # a prop's camera: one file, no folder
   return _NAMES[role] if role in _NAMES else task_name + _SUFFIXES[role]
 
 
@@ -192,6 +194,22 @@ class Bundle:
     return self.report.passed
 
 
+def default_cameras(env):
+  """The cameras a bundle pictures with by default: `DEFAULT_CAMERAS`, and a prop's close-up.
+
+  A bottle's or a mesh's own camera on its label comes after them, or first
+  (the main picture, and the video's) where the text is written level: from
+  above, a standing label is seen edge-on.
+  """
+  model = env.physics.model
+  close_ups = [name for name in (model.id2name(i, "camera") for i in range(model.ncam))
+               if name.endswith(_CLOSE_UP)]
+  projection = getattr(env.task.surface, "projection", None)
+  if projection is not None and not projection.is_down:
+    return (*close_ups, *DEFAULT_CAMERAS)
+  return (*DEFAULT_CAMERAS, *close_ups)
+
+
 def check_cameras(env, cameras):
   """Raises ValueError unless `cameras` is a non-empty list of the model's camera names."""
   model = env.physics.model
@@ -202,7 +220,7 @@ def check_cameras(env, cameras):
 
 
 def write(env, task_name, out_dir, policy=None, *, report_extra=None, task_kwargs=None,
-          seed=None, sandbox=None, limits=None, cameras=DEFAULT_CAMERAS, image_size=(1280, 960),
+          seed=None, sandbox=None, limits=None, cameras=None, image_size=(1280, 960),
           video=False, video_size=(640, 480), fps=30.0, speed=1.0, progress=False,
           rubric=None):
   """Runs an episode of `env` and writes its bundle into `out_dir`.
@@ -227,6 +245,7 @@ def write(env, task_name, out_dir, policy=None, *, report_extra=None, task_kwarg
       for the default (`sandbox.choose`).
     limits: a named policy's `sandbox.Limits`; None for the defaults.
     cameras: camera names for the pictures; the first also films the video.
+      None for `default_cameras`.
     image_size: the pictures' (width, height), pixels.
     video: whether to write TASK.mp4.
     video_size: the video's (width, height), pixels.
@@ -239,7 +258,7 @@ def write(env, task_name, out_dir, policy=None, *, report_extra=None, task_kwarg
   Returns:
     A `Bundle`.
   """
-  cameras = list(cameras)
+  cameras = list(default_cameras(env) if cameras is None else cameras)
   check_cameras(env, cameras)
   if not (fps > 0 and speed > 0):
     raise ValueError(f"fps and speed must be positive, got {fps} and {speed}")
