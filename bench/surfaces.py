@@ -1,13 +1,16 @@
 """Issue 20's figures on the surfaces there are today, from the simulated tip: two Markdown tables.
 
     MUJOCO_GL=egl .venv/bin/python bench/surfaces.py [--json out/bench_surfaces.json]
-        [--pictures out/surfaces]
+        [--pictures out/surfaces] [--only vase]
 
-"Hello World, UR5e!" is written on five surfaces: the bottle lying down
+"Hello World, UR5e!" is written on seven surfaces: the bottle lying down
 (`plane_text`, surface="cylinder", 4 cm), the bottle pointing at the arm
 (axis="y", 6 cm radius, 30 cm label: the text round it), the mug standing
-(axis="z", written level from the arm, in three lines), the sphere's bowl
-(`sphere_text`) and its ball (convex=True); each with the vertical pen, the
+(axis="z", written level from the arm, in three lines), two meshes
+(surface="mesh", from STL files as a student would bring them): a car's door
+panel written from above and a vase written level (project_along=(0, 1, 0),
+in three lines), the sphere's bowl (`sphere_text`) and its ball
+(convex=True); each with the vertical pen, the
 pen along the normal (pen="normal") and the sprung nib (contact=True), the
 built-in controller, no rendering, on one core.
 
@@ -32,6 +35,7 @@ The second table splits the line error by the slope under the tool.
 import argparse
 import os
 import platform
+import tempfile
 
 # One core, one BLAS thread: the real-time factor is a single core's.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -46,6 +50,7 @@ from robowriter_dmc import runner
 from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import ocr
 from robowriter_dmc.grading import report
+from robowriter_dmc.planning.surfaces import shapes
 from robowriter_dmc.tasks import plan_cache
 
 TEXT = "Hello World, UR5e!"
@@ -55,6 +60,10 @@ _CASES = (
      {"surface": "cylinder", "axis": "y", "radius": 0.06, "length": 0.3}),
     ("mug standing, 4 cm, 10 cm label (wrap)", "plane_text",
      {"surface": "cylinder", "axis": "z", "wrap": True}),
+    ("car door panel (mesh), from above", "plane_text",
+     {"surface": "mesh", "mesh": "car_panel.stl"}),
+    ("vase (mesh), level (wrap)", "plane_text",
+     {"surface": "mesh", "mesh": "vase.stl", "project_along": (0.0, 1.0, 0.0), "wrap": True}),
     ("sphere, bowl", "sphere_text", {}),
     ("sphere, ball (convex)", "sphere_text", {"convex": True}),
 )
@@ -152,7 +161,8 @@ def _row(task_name, kwargs, pictures=None):
   plan_read, plan_cer = _cer(unrolled(task, task.plan_polylines()), task.layout.height_m)
   if pictures:
     from robowriter_dmc.rendering import files  # only to save the pictures (--pictures)
-    name = task_name + "".join(f"_{k}-{v}" for k, v in kwargs.items() if k != "text")
+    name = task_name + "".join(f"_{k}-{os.path.basename(v) if k == 'mesh' else v}"
+                               for k, v in kwargs.items() if k != "text")
     files.save_image(ocr.ink_image(ink, task.layout.height_m),
                      os.path.join(pictures, f"{name}.png"))
   row = dict(figures.to_json(), cap_height_mm=1e3 * task.layout.height_m, read=read,
@@ -181,13 +191,22 @@ def main():
   parser.add_argument("--pictures", help="also save the unrolled ink OCR reads in this folder")
   parser.add_argument("--rounds", type=int, default=2,
                       help="episodes per case for the real-time factor (the best is kept)")
+  parser.add_argument("--only", default="",
+                      help="run only the cases whose name contains this, e.g. mesh")
   args = parser.parse_args()
   if not ocr.available():
     raise SystemExit("needs Tesseract (make setup): the OCR column reads the ink")
   runner.run_episode(robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi"}))  # warm up
   references = {mode: _row("plane_text", kwargs) for mode, kwargs in _REFERENCES}
   rows_envs = []
+  meshes = tempfile.TemporaryDirectory(prefix="robowriter-meshes-")
+  for name, mesh in (("car_panel.stl", shapes.car_panel()), ("vase.stl", shapes.vase())):
+    mesh.export(os.path.join(meshes.name, name))  # a file, as a student would bring it
   for case, task_name, kwargs in _CASES:
+    if args.only not in case:
+      continue
+    if "mesh" in kwargs:
+      kwargs = dict(kwargs, mesh=os.path.join(meshes.name, kwargs["mesh"]))
     for mode, mode_kwargs, timed_as in _MODES:
       row, env = _row(task_name, dict(kwargs, **mode_kwargs), args.pictures)
       rows_envs.append((dict(row, case=case, mode=mode, task=task_name, timed_as=timed_as), env))
