@@ -12,6 +12,8 @@ needed.
 """
 
 from robowriter_dmc.exercises.checking import Verdict
+from robowriter_dmc.exercises.cylinder import check_chord_sag
+from robowriter_dmc.exercises.cylinder import check_cylinder_projection
 from robowriter_dmc.exercises.dls import check_dls_step
 from robowriter_dmc.exercises.dls import check_manipulability
 from robowriter_dmc.exercises.force import check_admittance_step
@@ -22,6 +24,6 @@ from robowriter_dmc.exercises.minjerk import check_minjerk_duration
 from robowriter_dmc.exercises.order import check_greedy_order
 from robowriter_dmc.exercises.projection import check_sphere_projection
 
-__all__ = ["Verdict", "check_admittance_step", "check_dls_step", "check_grid_letter",
-           "check_greedy_order", "check_manipulability", "check_minjerk", "check_minjerk_duration",
-           "check_pen_hop", "check_sphere_projection"]
+__all__ = ["Verdict", "check_admittance_step", "check_chord_sag", "check_cylinder_projection",
+           "check_dls_step", "check_grid_letter", "check_greedy_order", "check_manipulability",
+           "check_minjerk", "check_minjerk_duration", "check_pen_hop", "check_sphere_projection"]

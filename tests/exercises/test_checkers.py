@@ -5,8 +5,10 @@ import pytest
 
 from robowriter_dmc import exercises
 from robowriter_dmc.exercises import checking
+from robowriter_dmc.exercises import cylinder as cylinder_exercise
 from robowriter_dmc.exercises import dls
 from robowriter_dmc.exercises import force as force_exercise
+from robowriter_dmc.planning import surfaces
 
 
 def _not_yet(*_):
@@ -121,6 +123,146 @@ def test_a_projection_about_the_origin_is_wrong_where_the_centre_is_not():
 
 def test_an_unfilled_projection_is_not_implemented_yet():
   assert exercises.check_sphere_projection(_not_yet).message == checking.NOT_IMPLEMENTED
+
+
+# -- the bottle: projection and the chord's sag ----------------------------------------
+
+def _onto_cylinder(x, y, centre, radius_m, axis, convex):
+  cx, cy, cz = centre
+  across = y - cy if axis == "x" else x - cx
+  side = 1.0 if convex else -1.0
+  return np.array([x, y, cz + side * np.sqrt(radius_m**2 - across**2)])
+
+
+def _other_axis(axis):
+  return "y" if axis == "x" else "x"
+
+
+def test_the_cylinder_projection_passes_on_both_axes_and_both_sides():
+  verdict = exercises.check_cylinder_projection(_onto_cylinder)
+  assert verdict, verdict
+  assert "bottles along x and y, outside and inside" in verdict.message
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, r, a, not convex),
+     "that is the other side of the cylinder"),
+    (lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, r, _other_axis(a), convex),
+     "that is a cylinder along y. Along its axis (x) a cylinder does not curve"),
+    (lambda x, y, c, r, a, convex: np.array([x, y, c[2] + (1 if convex else -1) * np.sqrt(
+        r**2 - (x - c[0])**2 - (y - c[1])**2)]), "that is the sphere's formula"),
+    (lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, r, a, convex)[2],
+     "your function returned one number, 0.257: return the point on the side itself"),
+    (lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, r, a, convex) - [0, 0.001, 0],
+     "straight down keeps the layout point's own x and y"),
+    (lambda x, y, c, r, a, convex: _onto_cylinder(x, y, (0.0, 0.0, c[2]), r, a, convex),
+     "a square root of a negative number?"),  # the offset from the origin, not the axis
+    (lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, 2 * r, a, convex),
+     "your point is [-0.01665, 0.3645, 0.3576], expected [-0.01665, 0.3645, 0.257]"),
+])
+def test_a_wrong_cylinder_projection_is_told_what_it_did(wrong, says):
+  with np.errstate(invalid="ignore"):
+    verdict = exercises.check_cylinder_projection(wrong)
+  assert not verdict and says in verdict.message, verdict.message
+  assert "on the outside (convex) of a cylinder of radius 0.1 m along x" in verdict.message
+
+
+def test_the_inside_and_bottles_along_y_are_tried_too():
+  # Right on the outside along x and y, wrong inside: the checker gets there.
+  verdict = exercises.check_cylinder_projection(
+      lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, r, a, True))
+  assert not verdict and "on the inside (concave)" in verdict.message
+  assert "that is the other side of the cylinder" in verdict.message
+  verdict = exercises.check_cylinder_projection(
+      lambda x, y, c, r, a, convex: _onto_cylinder(x, y, c, r, "x", convex))
+  assert not verdict and "along y" in verdict.message and "that is a cylinder along x" in (
+      verdict.message)
+
+
+def test_an_unfilled_cylinder_projection_is_not_implemented_yet():
+  assert exercises.check_cylinder_projection(_not_yet).message == checking.NOT_IMPLEMENTED
+
+
+def _from_axis(points, centre, axis):
+  """How far (N, 3) points lie from the axis, across it, m."""
+  offsets = points - np.asarray(centre)
+  offsets[:, "xyz".index(axis)] = 0.0
+  return np.linalg.norm(offsets, axis=1)
+
+
+def _middles(points, centre, axis):
+  """How far the chords' middles lie from the axis, m."""
+  return _from_axis((points[1:] + points[:-1]) / 2, centre, axis)
+
+
+def _worst_sag(points, centre, radius_m, axis):
+  return float(np.abs(radius_m - _middles(points, centre, axis)).max())
+
+
+def _steps(points):
+  return np.linalg.norm(np.diff(points, axis=0), axis=1)
+
+
+def test_the_worst_sag_passes_and_is_set_beside_chord_sag_m():
+  verdict = exercises.check_chord_sag(_worst_sag)
+  assert verdict, verdict
+  # At the band's edge (60 degrees) the arc step is twice the layout step, the sag 4 times.
+  assert ("at a 1.98 mm layout step it is 42.1 um, at the band's edge: chord_sag_m of the arc "
+          "step there (3.67 mm) is 42.1 um, of the layout step 12.2 um") in verdict.message
+
+
+@pytest.mark.parametrize("wrong, says", [
+    (lambda p, c, r, a: -_worst_sag(p, c, r, a), "your sag is negative"),
+    (lambda p, c, r, a: float(np.linalg.norm(np.diff(p, axis=0)[:, :2], axis=1).max()**2 /
+                              (8 * r)),
+     "that is h^2/8R with h = 1.98 mm, the step seen from above (the layout step)"),
+    (lambda p, c, r, a: float(_steps(p).max()**2 / (8 * r)),
+     "that is c^2/8R of the chords' lengths, the sag's leading order, 0.053% under"),
+    (lambda p, c, r, a: float(_steps(p).max()**2 / (2 * r)), "that is h^2/2R"),
+    (lambda p, c, r, a: float((r - np.sqrt(r**2 - _steps(p)**2 / 4)).max()),
+     "for a stroke along the axis of a 4 cm bottle along x, 20 mm off its top, every 2 mm, your "
+     "worst sag is 12.5 um, expected 0 um: that is each whole chord's sagitta"),
+    (lambda p, c, r, a: float(np.abs(r - _middles(p, c, a)).mean()),
+     "that is the chords' mean sag"),
+    (lambda p, c, r, a: _worst_sag(p, c, r, _other_axis(a)),
+     "that is how far the chords' middles lie from a cylinder along y"),
+    (lambda p, c, r, a: float(np.abs(r - _from_axis(p, c, a)).max()),
+     "those are the samples' own distances from the side"),
+    (lambda p, c, r, a: float(np.abs(r - _middles(p, c, a))[0]),
+     "for a stroke across a 2 cm bottle along y, from its top to 60 degrees down its side, every "
+     "5 mm, your worst sag is 118.9 um, expected 288.7 um"),  # the first chord only
+    (lambda p, c, r, a: [_worst_sag(p, c, r, a)] * 2, "your worst sag has shape (2,)"),
+])
+def test_a_wrong_worst_sag_is_told_what_it_computed(wrong, says):
+  verdict = exercises.check_chord_sag(wrong)
+  assert not verdict and says in verdict.message, verdict.message
+
+
+def test_the_reference_sag_is_chord_sag_m_of_the_arc_step_not_the_layout_step():
+  bottle = surfaces.Cylinder((0.0, 0.35, 0.14), "x", 0.04)
+  for slope_deg in (0.0, 30.0, 55.0):
+    # A 1 mm layout step across the axis, centred `slope_deg` down the side.
+    y = 0.35 + 0.04 * np.sin(np.radians(slope_deg)) + np.array([-0.0005, 0.0005])
+    points = bottle.project(np.column_stack([[0.0, 0.0], y]))
+    arc_m = 0.04 * abs(np.diff(np.arcsin((points[:, 1] - 0.35) / 0.04)))[0]
+    sag_m = cylinder_exercise.reference_worst_sag_m(points, bottle.centre, 0.04, "x")
+    assert sag_m == pytest.approx(_worst_sag(points, bottle.centre, 0.04, "x"), abs=1e-15)
+    assert sag_m == pytest.approx(surfaces.chord_sag_m(arc_m, 25.0), rel=0.01)
+    # The layout step's h^2/8R is right at the top only: 1/cos^2 under it down the side.
+    flat_m = surfaces.chord_sag_m(0.001, 25.0)
+    assert sag_m / flat_m == pytest.approx(1 / np.cos(np.radians(slope_deg))**2, rel=0.01)
+
+
+def test_the_worst_sag_may_change_the_points_it_was_given():
+  def mutating(points, centre, radius_m, axis):
+    sag = _worst_sag(points, centre, radius_m, axis)
+    points[:] = 0  # a student's in-place mistake must not change the reference or its hints
+    return sag
+  assert exercises.check_chord_sag(mutating)
+
+
+def test_an_unfilled_worst_sag_is_not_implemented_yet():
+  assert exercises.check_chord_sag(_not_yet).message == checking.NOT_IMPLEMENTED
 
 
 # -- damped least squares ----------------------------------------------------------
