@@ -3,10 +3,11 @@
     MUJOCO_GL=egl .venv/bin/python bench/surfaces.py [--json out/bench_surfaces.json]
         [--pictures out/surfaces] [--only vase]
 
-"Hello World, UR5e!" is written on seven surfaces: the bottle lying down
+"Hello World, UR5e!" is written on eight surfaces: the bottle lying down
 (`plane_text`, surface="cylinder", 4 cm), the bottle pointing at the arm
 (axis="y", 6 cm radius, 30 cm label: the text round it), the mug standing
-(axis="z", written level from the arm, in three lines), two meshes
+(axis="z", written level from the arm, in three lines), a 4 cm trough (the
+inside of the cylinder, convex=False), two meshes
 (surface="mesh", from STL files as a student would bring them): a car's door
 panel written from above and a vase written level (project_along=(0, 1, 0),
 in three lines), the sphere's bowl (`sphere_text`) and its ball
@@ -60,6 +61,7 @@ _CASES = (
      {"surface": "cylinder", "axis": "y", "radius": 0.06, "length": 0.3}),
     ("mug standing, 4 cm, 10 cm label (wrap)", "plane_text",
      {"surface": "cylinder", "axis": "z", "wrap": True}),
+    ("trough (inside), 4 cm", "plane_text", {"surface": "cylinder", "convex": False}),
     ("car door panel (mesh), from above", "plane_text",
      {"surface": "mesh", "mesh": "car_panel.stl"}),
     ("vase (mesh), level (wrap)", "plane_text",

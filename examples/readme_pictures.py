@@ -31,6 +31,7 @@ _CASES = (("plane_name", {}, ""), ("plane_text", {}, ""), ("sphere_name", {}, ""
           ("plane_text", _NAMES, "_names"), ("sphere_drawing", {}, ""),
           ("plane_text", {"surface": "cylinder"}, "_bottle"),
           ("plane_text", {"surface": "cylinder", "axis": "z", "wrap": True}, "_mug"),
+          ("plane_text", {"surface": "cylinder", "convex": False}, "_trough"),
           ("plane_text", {"surface": "mesh", "mesh": "car_panel.stl"}, "_car_panel"),
           ("plane_text", {"surface": "mesh", "mesh": "vase.stl", "project_along": (0, 1, 0),
                           "wrap": True}, "_vase"))

@@ -169,10 +169,10 @@ SURFACE_DEFAULTS = {
     SPHERE: dict(radius_m=1.3, convex=False),
     # A bottle lying across the desk; its label's length is the bottle's or the mug's
     # (`entities.bottle.label_length_m`).
-    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=None),
+    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=None, position=None),
     # A mesh stands on the desk under the writing area's centre, written from above
     # (`entities.mesh_prop.resting_on`); `mesh` is required.
-    MESH_SURFACE: dict(mesh=None, mesh_scale=1.0, mesh_yaw_rad=0.0, mesh_position=None,
+    MESH_SURFACE: dict(mesh=None, mesh_scale=1.0, mesh_yaw_rad=0.0, position=None,
                        project_along=None),
 }
 RADIUS_RANGES_M = {
@@ -223,9 +223,9 @@ OPTIONS = (
            "(default 1)", None, 1e-4, 100.0, low_inclusive=False),
     Option("mesh_yaw", NUMBER, "the mesh's turn about the vertical, before it is placed "
            "(default 0)", None, -math.pi, math.pi, unit="rad", field="mesh_yaw_rad"),
-    Option("mesh_position", NUMBERS, "(x, y, z), m: where the bottom of the mesh's bounding "
-           "box stands, at its middle (default: on the desk under the writing area's centre, "
-           "or beyond it when written level)"),
+    Option("position", NUMBERS, "(x, y, z), m: where a cylinder or a mesh stands: the middle "
+           "of the bottom of its bounding box (default: on the desk, its top 0.1 m, under the "
+           "writing area's centre, or 15 cm beyond it when written level)"),
     Option("project_along", NUMBERS, "(x, y, z): the direction the text is projected along "
            "onto the mesh, the way the pen approaches (default straight down, (0, 0, -1); "
            "(0, 1, 0): level, away from the arm, onto a standing vase's side)"),
@@ -301,9 +301,11 @@ class TaskSettings:
     radius_m, convex: the sphere's or the cylinder's (their defaults filled
       in); None on the plane.
     axis, length_m: the cylinder's; None on another surface.
-    mesh, mesh_scale, mesh_yaw_rad, mesh_position, project_along: the
-      mesh's (a path or a `trimesh.Trimesh`; (x, y, z) tuples or None);
-      None on another surface.
+    position: where a cylinder or a mesh stands, an (x, y, z) tuple, or
+      None for its default place.
+    mesh, mesh_scale, mesh_yaw_rad, project_along: the mesh's (a path or a
+      `trimesh.Trimesh`; an (x, y, z) tuple or None); None on another
+      surface.
     controller, timing, pen, font, height_m, width_m, wrap, damping: how it
       is written.
     timing_params: the timing policy's parameters that were given, by
@@ -323,10 +325,10 @@ class TaskSettings:
   convex: Optional[bool]
   axis: Optional[str]
   length_m: Optional[float]
+  position: Optional[tuple]
   mesh: object
   mesh_scale: Optional[float]
   mesh_yaw_rad: Optional[float]
-  mesh_position: Optional[tuple]
   project_along: Optional[tuple]
   controller: str
   timing: str
@@ -400,14 +402,14 @@ def _check_surface(given, surface):
   if "radius" in given:
     low, high = RADIUS_RANGES_M[surface]
     checked.real(f"a {surface}'s radius", given["radius"], low, high, unit="m")
+  if "position" in given:
+    given["position"] = _three_numbers("position", given["position"])
   if surface == MESH_SURFACE:
     if "mesh" not in given:
       raise ValueError("surface='mesh' takes mesh=, an STL, OBJ or PLY file's path (or a "
                        "trimesh.Trimesh); e.g. robowriter_dmc.planning.surfaces.shapes.vase()")
-    for name in ("mesh_position", "project_along"):
-      if name in given:
-        given[name] = _three_numbers(name, given[name])
     if "project_along" in given:
+      given["project_along"] = _three_numbers("project_along", given["project_along"])
       _check_project_along(given["project_along"])
   if given.get("locate") and surface != PLANE:
     raise ValueError(f"locate='camera' finds the desk's sheet: it takes surface='plane', "

@@ -28,6 +28,7 @@ from robowriter_dmc.entities import mesh_prop
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import table
+from robowriter_dmc.entities import trough
 from robowriter_dmc.entities import ur5e as ur5e_entity
 from robowriter_dmc.planning import layout as layout_lib
 from robowriter_dmc.planning import offset as offset_lib
@@ -166,19 +167,19 @@ def _sphere_cap(settings):
 
 def _bottle(settings):
   """The cylinder lying on the desk at the writing area's centre (or a mug standing beyond it),
-  and its label's area."""
+  and its label's area; its inside (convex=False), a trough lying there."""
   if settings.contact and settings.axis == "z":
     raise ValueError("contact=True on a standing mug (axis='z') is not built yet: the sprung "
                      "nib held level does not hold its force there; contact works on a bottle "
                      "lying down (axis 'x' or 'y'), or the mug is written kinematically")
-  centre = layout_lib.WritingArea().centre
-  surface = bottle.resting_on(_WRITE_HEIGHT_M, centre, radius_m=settings.radius_m,
-                              axis=settings.axis, length_m=settings.length_m,
-                              convex=settings.convex)
-  area = bottle.label_area(surface, settings.pen)
-  return _Surface(surface, bottle.Bottle(surface, bottle.label_bounds(area), _WRITE_HEIGHT_M,
-                                         contact=settings.contact),
-                  offset_lib.CYLINDER_JITTER, area)
+  entity = bottle if settings.convex else trough
+  surface = entity.resting_on(_WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
+                              radius_m=settings.radius_m, axis=settings.axis,
+                              length_m=settings.length_m, position=settings.position)
+  area = entity.label_area(surface, settings.pen)
+  prop = (bottle.Bottle if settings.convex else trough.Trough)(
+      surface, bottle.label_bounds(area), _WRITE_HEIGHT_M, contact=settings.contact)
+  return _Surface(surface, prop, offset_lib.CYLINDER_JITTER, area)
 
 
 def _mesh(settings):
@@ -188,7 +189,7 @@ def _mesh(settings):
                 surfaces.DOWN)
   surface = mesh_prop.resting_on(settings.mesh, _WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
                                  scale=settings.mesh_scale, yaw_rad=settings.mesh_yaw_rad,
-                                 position=settings.mesh_position, projection=projection)
+                                 position=settings.position, projection=projection)
   area = mesh_prop.label_area(surface, settings.pen, _WRITE_HEIGHT_M)
   return _Surface(surface, mesh_prop.MeshProp(surface, mesh_prop.label_bounds(area),
                                               _WRITE_HEIGHT_M, contact=settings.contact),

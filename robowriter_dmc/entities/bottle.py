@@ -10,11 +10,9 @@ arm, along +y. The desk under it is the plane tasks' wood.
 
 import math
 
-from dm_control import mjcf
 import numpy as np
 
 from robowriter_dmc.entities import arena
-from robowriter_dmc.entities import assets
 from robowriter_dmc.entities import pen
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import surface_prop
@@ -67,7 +65,7 @@ def label_length_m(axis, length_m=None):
   return _MUG_LENGTH_M if axis == "z" else _BOTTLE_LENGTH_M
 
 
-def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, convex=True):
+def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None):
   """The `surfaces.Cylinder` of a bottle lying on the desk, or a mug standing on it.
 
   A bottle (axis "x" or "y") lies with its middle over `centre_xy` and is
@@ -81,21 +79,18 @@ def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, convex=True):
     radius_m: the cylinder's radius, m.
     axis: "x" or "y": lying across the desk, or toward the arm; "z": standing.
     length_m: the label's length along the axis, m, or None (`label_length_m`).
-    convex: only True: the outside (the inside is not built).
-
-  Raises:
-    ValueError: for the inside of a cylinder.
+    position: (x, y, z), m: where it stands instead, the middle of the bottom
+      of its bounding box (under its axis, lying; its foot's centre, standing).
   """
-  if not convex:
-    raise ValueError("convex=False, the inside of a cylinder, is not built yet: a cylinder is "
-                     "a bottle or a mug on the desk, written on its outside (convex=True)")
   x, y = (float(c) for c in centre_xy)
   length_m = label_length_m(axis, length_m)
   if axis == "z":
+    foot = np.array((x, y + _MUG_BEYOND_M, desk_height_m) if position is None else position)
     return surfaces.Cylinder(
-        centre=(x, y + _MUG_BEYOND_M, desk_height_m + _MUG_FOOT_M + length_m / 2), axis="z",
+        centre=tuple(foot + (0.0, 0.0, _MUG_FOOT_M + length_m / 2)), axis="z",
         radius_m=radius_m, convex=True, length_m=length_m, projection=_FROM_THE_ARM)
-  return surfaces.Cylinder(centre=(x, y, desk_height_m + radius_m), axis=axis,
+  foot = np.array((x, y, desk_height_m) if position is None else position)
+  return surfaces.Cylinder(centre=tuple(foot + (0.0, 0.0, radius_m)), axis=axis,
                            radius_m=radius_m, convex=True, length_m=length_m)
 
 
@@ -108,7 +103,12 @@ def label_area(surface, pen_mode):
   """
   steepest = (surfaces.MAX_STEEPNESS_DEG if pen_mode == "vertical" else
               min(surfaces.MAX_STEEPNESS_DEG, ur5e.MAX_PEN_TILT_DEG))
-  u_min, v_min, u_max, v_max = surface.writable_region(steepest)
+  band = surface.writable_region(steepest)
+  if surface.axis != "z":  # written from above: within the desk's writing area
+    band = layout_lib.WritingArea().clip(band)
+    if band is None:
+      raise ValueError(f"the bottle lies outside {surface_prop.REACH_WORDS}")
+  u_min, v_min, u_max, v_max = band
   # A mug's layout plane stands upright, far from the base: no base distance to keep there.
   base = 0.0 if surface.axis == "z" else layout_lib.WritingArea.min_base_distance_m
   return layout_lib.WritingArea(x_min_m=u_min, y_min_m=v_min, x_max_m=u_max, y_max_m=v_max,
@@ -137,21 +137,18 @@ class Bottle(surface_prop.SurfaceProp):
     surface: the `surfaces.Cylinder` of its outside.
     label_bounds: (x_min, y_min, x_max, y_max) of the label, m (the label
       wraps round the top, so these are its extent seen from above).
-    desk_height_m: the desk top's height, m.
+    desk_height_m: the desk top's height, m (the desk is drawn there, under
+      the bottle).
     contact: the bottle collides with a sprung nib (`pen.NIB_CONTYPE`).
   """
 
   def _build(self, surface, label_bounds, desk_height_m, contact=False, name="bottle"):
-    self._mjcf_root = mjcf.from_path(assets.xml_path("bottle.xml"))
-    self._mjcf_root.model = name
-    self._surface = surface
-    self._material_bounds = self._sheet_bounds = tuple(label_bounds)
-    self._body = self._mjcf_root.find("body", "bottle")
+    self._load_labelled("bottle", name, surface, label_bounds)
     centre = np.asarray(surface.centre)
     half_length = surface.length_m / 2 + _BOTTLE_END_M
     body_centre = centre.copy()
-    if surface.axis == "z":  # a mug stands on the desk: from its foot to above its label
-      foot, top = desk_height_m, centre[2] + half_length
+    if surface.axis == "z":  # a mug stands on its foot: from there to above its label
+      foot, top = centre[2] - surface.length_m / 2 - _MUG_FOOT_M, centre[2] + half_length
       body_centre[2], half_length = (foot + top) / 2, (top - foot) / 2
     self._bottle = self._body.add(
         "geom", name="bottle", type="cylinder", material="glass", pos=body_centre,

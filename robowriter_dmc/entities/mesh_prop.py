@@ -11,11 +11,9 @@ nib. The label, where the ink goes, is a thin shell over the writing area
 
 import math
 
-from dm_control import mjcf
 import numpy as np
 
 from robowriter_dmc.entities import arena
-from robowriter_dmc.entities import assets
 from robowriter_dmc.entities import contact_patch
 from robowriter_dmc.entities import sphere_cap
 from robowriter_dmc.entities import surface_prop
@@ -100,13 +98,9 @@ def label_area(surface, pen_mode, desk_height_m):
               min(surfaces.MAX_STEEPNESS_DEG, ur5e.MAX_PEN_TILT_DEG))
   bounds = surface.footprint
   if surface.projection.is_down:
-    desk = layout_lib.WritingArea().usable()
-    bounds = (max(bounds[0], desk[0]), max(bounds[1], desk[1]),
-              min(bounds[2], desk[2]), min(bounds[3], desk[3]))
-    if not (bounds[0] < bounds[2] and bounds[1] < bounds[3]):
-      raise ValueError(f"mesh {surface.name!r} lies outside the desk's writing area, "
-                       f"x {desk[0]}..{desk[2]} m, y {desk[1]}..{desk[3]} m: move it there "
-                       f"(mesh_position)")
+    bounds = layout_lib.WritingArea().clip(bounds)
+    if bounds is None:
+      raise ValueError(f"mesh {surface.name!r} lies outside {surface_prop.REACH_WORDS}")
   else:
     foot = surface.projection.to_layout([[0.0, 0.0, desk_height_m + _LEVEL_FOOT_M]])[0, 1]
     bounds = (bounds[0], max(bounds[1], foot), bounds[2], bounds[3])
@@ -171,11 +165,7 @@ class MeshProp(surface_prop.SurfaceProp):
   """
 
   def _build(self, surface, label_bounds, desk_height_m, contact=False, name="mesh"):
-    self._mjcf_root = mjcf.from_path(assets.xml_path("mesh.xml"))
-    self._mjcf_root.model = name
-    self._surface = surface
-    self._material_bounds = self._sheet_bounds = tuple(label_bounds)
-    self._body = self._mjcf_root.find("body", "mesh")
+    self._load_labelled("mesh", name, surface, label_bounds)
     mesh = surface.mesh
     # Seen a label's thickness inside the written face, as the bottle is: the label's face,
     # on the surface itself, then shows whole instead of flickering through the mesh's.

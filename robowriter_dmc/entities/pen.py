@@ -7,6 +7,8 @@ The `tip` site stays where the unpressed nib's end is (the point the IK
 places); the `nib_tip` site moves with the nib (the point that writes).
 """
 
+import functools
+
 from dm_control import composer
 from dm_control import mjcf
 
@@ -33,6 +35,19 @@ _TOUCH_ZONE_MARGIN_M = 0.002
 CONTACT_SOLREF = (0.006, 1.0)
 CONTACT_SOLIMP = (0.9, 0.99, 0.001)
 CONTACT_CONDIM = 1
+
+
+@functools.cache
+def barrel_clearance():
+  """(radius_m, from_tip_m): the pen's barrel, and how far up the pen from the tip it ends, m.
+
+  Read from `xml/pen.xml` (the kinematic pen's; the sprung pen's barrel ends
+  farther from the tip): what must clear a concave surface's walls beside the
+  nib.
+  """
+  root = mjcf.from_path(assets.xml_path("pen.xml"))
+  barrel, tip = root.find("geom", "barrel"), root.find("site", "tip")
+  return float(barrel.size[0]), float(tip.pos[2] - (barrel.pos[2] + barrel.size[1]))
 
 
 class Pen(composer.Entity):

@@ -1,7 +1,17 @@
 """What the desk and the spherical cap share: a material that carries the written surface."""
 
 from dm_control import composer
+from dm_control import mjcf
 import numpy as np
+
+from robowriter_dmc.entities import assets
+from robowriter_dmc.planning import layout as layout_lib
+
+_USABLE = layout_lib.WritingArea().usable()
+# Where a prop written from above must lie, in words: the desk's writing area, in the arm's reach.
+REACH_WORDS = (f"the desk's writing area, in the arm's reach (x {_USABLE[0]:g} to "
+               f"{_USABLE[2]:g} m, y {_USABLE[1]:g} to {_USABLE[3]:g} m, seen from above): move "
+               f"it there (position)")
 
 
 class SurfaceProp(composer.Entity):
@@ -17,6 +27,16 @@ class SurfaceProp(composer.Entity):
   # A `contact_patch.ContactPatch` a sprung nib touches, kept tangent under it (the sphere's
   # and a mesh's, with contact); None where the nib touches the prop itself.
   _patch = None
+
+  def _load_labelled(self, model, name, surface, label_bounds):
+    """Starts a prop that carries `surface` with a label: reads `xml/MODEL.xml` as its model,
+    named `name`, whose body `model` carries the surface; the label, (x_min, y_min, x_max,
+    y_max) or (u_min, v_min, u_max, v_max) `label_bounds`, m, is the material and takes ink."""
+    self._mjcf_root = mjcf.from_path(assets.xml_path(f"{model}.xml"))
+    self._mjcf_root.model = name
+    self._surface = surface
+    self._material_bounds = self._sheet_bounds = tuple(label_bounds)
+    self._body = self._mjcf_root.find("body", model)
 
   def attach_to(self, arena):
     """Attaches the prop to `arena`, and its contact patch, if any (straight under the world)."""

@@ -53,6 +53,14 @@ class WritingArea:
     return (self.x_min_m + self.margin_m, y_min,
             self.x_max_m - self.margin_m, self.y_max_m - self.margin_m)
 
+  def clip(self, bounds):
+    """(x_min, y_min, x_max, y_max) of `bounds` within the usable part, metres, or None if
+    they do not meet: where a prop's label seen from above is in the arm's reach."""
+    usable = self.usable()
+    clipped = (max(bounds[0], usable[0]), max(bounds[1], usable[1]),
+               min(bounds[2], usable[2]), min(bounds[3], usable[3]))
+    return clipped if clipped[0] < clipped[2] and clipped[1] < clipped[3] else None
+
   def contains(self, xy, tolerance_m=1e-9):
     """Whether each of the (N, 2) points lies in the rectangle."""
     xy = np.atleast_2d(xy)

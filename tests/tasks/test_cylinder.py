@@ -114,7 +114,7 @@ def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
     (dict(surface="sphere", length=0.1), "length is an option of the cylinder surface"),
     (dict(length=0.1), "surface='cylinder'"),
     (dict(convex=True), "pass surface='cylinder'"),
-    (dict(surface="cylinder", convex=False), "inside of a cylinder"),
+    (dict(surface="cylinder", axis="z", convex=False), "standing mug's inside"),
     (dict(surface="cylinder", locate="camera"), "locate='camera' finds the desk's sheet"),
     (dict(surface="cylinder", text="Hello World", height=0.03), "too"),
     (dict(surface="cylinder", surface_offset=(0, 0, 0, 0.1)), "keeps its axis"),
@@ -123,10 +123,20 @@ def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
     (dict(surface="cylinder", axis="z", contact=True), "standing mug"),
     (dict(surface="cylinder", axis="z", length=0.2), "at most 0.12 m"),
     (dict(surface="cylinder", axis="z", text="Hello World, UR5e!"), "wrap=True"),
+    (dict(surface="cylinder", position=(0.0, 0.35)), "three numbers"),
+    (dict(surface="cylinder", position=(3.0, 0.0, 0.1)), "reach"),
 ])
 def test_bad_options_are_a_value_error_before_anything_runs(kwargs, words):
   with pytest.raises(ValueError, match=words):
     robowriter_dmc.load("plane_text", task_kwargs=dict(dict(text="Hi"), **kwargs))
+
+
+def test_a_bottle_and_a_mug_stand_where_they_are_told():
+  lying, standing = (robowriter_dmc.load("plane_text", task_kwargs=dict(
+      surface="cylinder", text="Hi", axis=axis, position=at)).task.surface
+      for axis, at in (("x", (0.05, 0.4, 0.12)), ("z", (0.05, 0.52, 0.1))))
+  assert lying.centre == pytest.approx((0.05, 0.4, 0.12 + 0.04))  # its axis over the point
+  assert standing.centre == pytest.approx((0.05, 0.52, 0.1 + 0.05 + 0.05))  # the label 5 cm up
 
 
 def test_the_bottles_own_camera_shows_the_ink_on_its_label():

@@ -118,27 +118,54 @@ class Cylinder:
     return self.project([[u_m, v_m]])[0]
 
   def normal(self, points):
-    """(N, 3) unit normals at the points, pointing to the pen's side."""
+    """(N, 3) unit normals at the points, pointing to the pen's side.
+
+    Off the side, a point's is the side's nearest on its radius outside; inside, the
+    side's where the point's ray meets it, so that it stays the same as the pen lifts
+    along the ray (the radius of a point lifted out of a trough, past the axis, points the
+    other way).
+    """
     radial = self._across(np.atleast_2d(points) - np.asarray(self.centre))
+    if not self.convex:
+      onward = self._across(self.projection.d)
+      onward /= np.linalg.norm(onward)
+      beside = radial - (radial @ onward)[:, None] * onward
+      far = np.sqrt(np.maximum(self.radius_m**2 - (beside * beside).sum(axis=1), 0.0))
+      radial = beside + far[:, None] * onward
     return self._side * radial / np.linalg.norm(radial, axis=1, keepdims=True)
 
   def normal_at(self, point):
     """(3,) the unit normal at one (3,) point: `normal` for the per-step case."""
+    if not self.convex:
+      return self.normal(point)[0]
     offset = [p - c for p, c in zip(point.tolist(), self.centre)]
     offset["xyz".index(self.axis)] = 0.0
-    scale = self._side / math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2)
+    scale = 1.0 / math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2)
     return np.array([offset[0] * scale, offset[1] * scale, offset[2] * scale])
 
   def signed_distance(self, points):
     """(N,) metres from the cylinder's side of (N, 3) points, positive on the pen's side;
-    a float for one (3,) point. The side runs on past the written length."""
+    a float for one (3,) point. The side runs on past the written length.
+
+    The inside is the half the rays reach, beyond the axis (a trough): on the near side of
+    the axis the inside is open, and a point there is its distance from the rims, the two
+    lines the half's edges run along, away: lifting out of a trough is not going into it.
+    """
     points = np.asarray(points)
-    if points.ndim == 1:  # the per-step case: plain floats are faster
+    if points.ndim == 1 and self.convex:  # the per-step case: plain floats are faster
       offset = [p - c for p, c in zip(points.tolist(), self.centre)]
       offset["xyz".index(self.axis)] = 0.0
-      return self._side * (math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2) - self.radius_m)
-    radial = self._across(points - np.asarray(self.centre))
-    return self._side * (np.linalg.norm(radial, axis=1) - self.radius_m)
+      return math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2) - self.radius_m
+    radial = self._across(np.atleast_2d(points) - np.asarray(self.centre))
+    distance = self._side * (np.linalg.norm(radial, axis=1) - self.radius_m)
+    if not self.convex:
+      onward = self._across(self.projection.d)
+      onward /= np.linalg.norm(onward)
+      before = -(radial @ onward)  # how far a point is before the axis, against the rays
+      beside = np.linalg.norm(radial + before[:, None] * onward, axis=1)
+      rims = np.hypot(beside - self.radius_m, before)
+      distance = np.where(before > 0.0, rims, distance)
+    return float(distance[0]) if points.ndim == 1 else distance
 
   def steepness_rad(self, points):
     """(N,) angles, radians, between the normal at (N, 3) points and the pen's approach."""

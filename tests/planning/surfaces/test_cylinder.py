@@ -50,10 +50,27 @@ def test_points_off_the_surface_and_the_per_step_forms_agree(convex):
   normals = bottle.normal(on)
   np.testing.assert_allclose(bottle.signed_distance(on + 0.003 * normals), 0.003, atol=1e-12)
   np.testing.assert_allclose(bottle.signed_distance(on - 0.002 * normals), -0.002, atol=1e-12)
-  for point, normal in zip(on + 0.001 * normals, normals):
+  # Outside, a point keeps its normal along it; inside, along its ray (the way the pen lifts).
+  away = normals if convex else -bottle.projection.d
+  for point, normal in zip(on + 0.001 * away, normals):
     np.testing.assert_allclose(bottle.normal_at(point), normal, atol=1e-12)
-    assert bottle.signed_distance(point) == pytest.approx(0.001, abs=1e-12)
+    assert bottle.signed_distance(point) > 0.0
   np.testing.assert_allclose(bottle.project_point(0.02, 0.36), on[0], atol=1e-15)
+
+
+def test_a_pen_lifted_out_of_a_trough_keeps_its_axis_and_stays_clear_of_it():
+  # Lifted 5 cm along its ray from the bottom of a 4 cm trough, the pen passes the axis: the
+  # radius there points the other way, and so would the pen along the normal, upside down.
+  trough = surfaces.Cylinder(**_BOTTLE, convex=False)
+  on = trough.project([[0.02, 0.34], [-0.05, 0.37]])
+  lifted = on[:, None, :] - np.linspace(0.0, 0.05, 11)[None, :, None] * trough.projection.d
+  for path, normal in zip(lifted, trough.normal(on)):
+    np.testing.assert_allclose(trough.normal(path), np.broadcast_to(normal, path.shape),
+                               atol=1e-12)
+    distance = trough.signed_distance(path)
+    # Out of the trough's open top it is ever farther from the side: lifting is not going in.
+    assert distance[0] == pytest.approx(0.0, abs=1e-12) and np.all(np.diff(distance) > 0)
+    np.testing.assert_allclose([trough.signed_distance(p) for p in path], distance, atol=1e-12)
 
 
 @pytest.mark.parametrize("convex", [True, False])
