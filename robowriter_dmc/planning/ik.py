@@ -178,10 +178,18 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
   """How fast the pen may go along a path before some joint reaches its speed limit.
 
   Walks the path with the arm (a few Newton steps per sampled point, warm-started
-  from the previous one), and at each sampled point maps a unit pen velocity
-  along the path (the pen axis held, and turning with the path where it is
-  given per point) to joint rates through the task Jacobian's pseudo-inverse:
-  the limit is `joint_speed_radps` over the largest rate.
+  from the previous one), and at each sampled point takes the pseudo-inverse of
+  the task Jacobian: the map from the pen's velocity and its axis's turn to
+  joint rates. At every point of the path that map (interpolated between the
+  sampled points) takes a unit pen velocity along the path (the pen axis held,
+  and turning with the path where it is given per point) to joint rates: the
+  limit there is `joint_speed_radps` over the largest rate.
+
+  The map is interpolated, not the limit: the Jacobian changes slowly along the
+  path, with the arm's pose, but the path's direction and the axis's turn can
+  change within a stride (round a letter's bowl on a standing mug, where one
+  direction costs the wrist ten times the other), and a limit interpolated
+  between samples would miss the dips between them.
 
   Args:
     kinematics: function q -> (tip_pos, jac_pos, tip_axis, jac_rot).
@@ -190,7 +198,8 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
     joint_speed_radps: the joints' speed limit, rad/s.
     target_axis: (3,) the pen axis held along the path, (N, 3) one per point,
       or None.
-    stride: evaluate every `stride`-th point; the rest are interpolated.
+    stride: walk the arm to every `stride`-th point; the map is interpolated
+      between them.
     newton_steps: position steps per sampled point.
 
   Returns:
@@ -207,7 +216,7 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
   turns = None if axes is None or np.ndim(target_axis) == 1 else np.cross(
       axes, np.gradient(axes, axis=0) / step_lengths)
   q = np.array(q_start, dtype=float)
-  limits = []
+  maps = []  # at each sampled point, (n, 3 or 6): joint rates of the pen's velocity (and turn)
   state = kinematics(q)
   for i in picked:
     held = None if axes is None else axes[i]
@@ -216,13 +225,26 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
       q = q + _least_norm(jacobian, error)
       state = kinematics(q)  # also the next point's first
     jacobian, _ = _task(*state, points[i], held)
-    if turns is None:
-      wanted = np.concatenate([tangents[i], np.zeros(len(jacobian) - 3)])
-    else:  # the axis rows of `_task` are its turn in the basis normal to the axis
-      wanted = np.concatenate([tangents[i], _normal_basis(state[2]) @ turns[i]])
-    rates = np.abs(_least_norm(jacobian, wanted))
-    limits.append(joint_speed_radps / max(rates.max(), 1e-12))
-  return np.interp(np.arange(len(points)), picked, limits), q
+    inverse = _least_norm(jacobian, np.eye(len(jacobian)))  # J+, (n, 3 or 5)
+    if turns is not None:
+      # The axis rows of `_task` are the turn in a basis normal to the axis; with that basis
+      # folded in, the map takes the turn itself, so it interpolates across a change of basis.
+      inverse = np.concatenate((inverse[:, :3], inverse[:, 3:] @ _normal_basis(state[2])), axis=1)
+    maps.append(inverse[:, :3] if turns is None else inverse)
+  wanted = tangents if turns is None else np.concatenate((tangents, turns), axis=1)
+  rates = np.abs(np.einsum("pij,pj->pi", _interpolated(np.array(maps), picked, len(points)),
+                           wanted))
+  return joint_speed_radps / np.maximum(rates.max(axis=1), 1e-12), q
+
+
+def _interpolated(values, at, count):
+  """(count, ...) `values` given at the increasing indices `at`, linear in the index between."""
+  if len(at) == 1:
+    return np.broadcast_to(values[0], (count, *values.shape[1:]))
+  index = np.arange(count)
+  k = np.clip(np.searchsorted(at, index, side="right") - 1, 0, len(at) - 2)
+  fraction = ((index - at[k]) / (at[k + 1] - at[k])).reshape(-1, *[1] * (values.ndim - 1))
+  return values[k] + fraction * (values[k + 1] - values[k])
 
 
 def _least_norm(jacobian, task_vector):

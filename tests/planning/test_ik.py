@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from robowriter_dmc.planning import ik
+from robowriter_dmc.planning import surfaces
 from robowriter_dmc.robots import ur5e
 from tests import ur5e_dh
 
@@ -95,3 +96,26 @@ def test_damping_shrinks_the_step():
   norms = [np.linalg.norm(s) for s in steps]
   assert norms[0] > norms[1] > norms[2]
   np.testing.assert_allclose(jac_pos @ steps[0], target - tip, atol=1e-12)
+
+
+def _bowl_on_a_mug(radius_m=0.004):
+  """A letter's bowl, a circle laid out on a standing 4 cm mug's side (as `bottle.resting_on`
+  stands it, written level along +y), every 0.5 mm; and the pen axis into the side there."""
+  mug = surfaces.Cylinder(centre=(0.0, 0.5, 0.2), axis="z", radius_m=0.04, length_m=0.1,
+                          projection=surfaces.Projection(direction=(0.0, 1.0, 0.0)))
+  theta = np.linspace(0.0, 2 * np.pi, int(2 * np.pi * radius_m / 0.0005) + 1)
+  points = mug.project(np.column_stack([radius_m * np.cos(theta), 0.2 + radius_m * np.sin(theta)]))
+  return points, -mug.normal(points)
+
+
+def test_pen_speed_limits_hold_between_the_points_the_arm_is_walked_to():
+  # Round the mug the wrist turns with the normal (25 rad/m) and the flange swings 16 cm out,
+  # up it neither: the limit changes several times over within a stride of 10 points (5 mm),
+  # and one interpolated between the walked points would miss its dips.
+  points, axes = _bowl_on_a_mug()
+  q = ik.solve(ur5e_dh.kinematics, ur5e.LEVEL_REST_POSE, points[0], axes[0],
+               rest_pose=ur5e.LEVEL_REST_POSE)
+  sampled, _ = ik.pen_speed_limits(ur5e_dh.kinematics, q, points, np.pi, axes)
+  everywhere, _ = ik.pen_speed_limits(ur5e_dh.kinematics, q, points, np.pi, axes, stride=1)
+  assert everywhere.max() > 3 * everywhere.min()  # the direction does matter here
+  np.testing.assert_allclose(sampled, everywhere, rtol=0.05)

@@ -81,6 +81,24 @@ def test_the_smoothed_law_has_continuous_acceleration_and_bounded_jerk(smoothing
   assert np.all(law.speed <= cap_here + 3.0 * smoothing_s)
 
 
+@pytest.mark.parametrize("pen_down", [True, False])
+def test_the_smoothed_law_keeps_under_the_joints_cap(pen_down):
+  # A 2 mm stretch where the arm's joints allow only 3 cm/s, in a line the pen may otherwise
+  # take at full speed: the smoothing, which averages the speed over 40 ms, alone would carry
+  # the pen into it faster.
+  def joint_caps(points):
+    along = geometry.cumulative_length(points)
+    return np.where(np.abs(along - 0.1) < 0.001, 0.03, 1.0)
+
+  timing = lookahead.BlendedTiming(joint_speed_caps=joint_caps)
+  ((path, law),) = timing.moves([_line(0.2)], pen_down=pen_down, step_m=_STEP)
+  cap_here = np.interp(law.s, geometry.cumulative_length(path), joint_caps(path))
+  assert np.all(law.speed <= 1.01 * cap_here)
+  # Only near the stretch: elsewhere the pen still reaches its own speed limit.
+  assert law.speed.max() == pytest.approx(timing.pen_speed_mps if pen_down else
+                                          timing.travel_speed_mps, rel=0.01)
+
+
 def test_a_smooth_stroke_keeps_moving_through_its_segment_joins():
   timing = lookahead.BlendedTiming()
   pieces = [_line(0.02), _arc(0.02, np.pi / 3) + [0.02, 0, 0]]

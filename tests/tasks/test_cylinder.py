@@ -10,6 +10,7 @@ from robowriter_dmc import runner
 from robowriter_dmc.control import policies
 from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
+from robowriter_dmc.planning import episode
 from robowriter_dmc.planning import surfaces
 from robowriter_dmc.rendering import render
 from robowriter_dmc.robots import ur5e
@@ -82,6 +83,28 @@ def test_a_pen_along_the_normal_writes_a_band_the_arm_can_lean_to():
     robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", text=_TEXT,
                                                        pen="normal", height=0.04))
   robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", text=_TEXT, height=0.04))
+
+
+def test_round_bowls_on_the_mug_with_the_pen_along_the_normal_keep_the_joints_in_their_limit():
+  # Round a standing mug the pen along the normal turns with it (25 rad/m) and the flange
+  # swings 16 cm out, so going round costs the wrist ten times what going up does, and the
+  # cost turns with every bowl: "eco" drove wrist 2 to 3.4 rad/s, over the UR5e's pi, when
+  # the joint-speed cap was interpolated between the arm's samples and then smoothed over.
+  env = robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", axis="z",
+                                                           text="eco", pen="normal"))
+  run = runner.run_episode(env)
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  assert run.terminated and run.fault is None
+  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
+  assert all(c.passed for c in grade), [c for c in grade if not c.passed]
+  # Text's bounds, as on the bottle with this pen.
+  assert figures.pen_down_line_error_rms_mm < 0.3 and figures.pen_down_line_error_max_mm < 1.0
+  assert figures.pen_down_surface_error_max_mm < 0.5 and figures.ink_coverage >= 0.99
+  # Along the strokes and the hops between them (not the approach and the return, planned in
+  # joint space at 0.9 pi) the joints keep near the planned 0.75 pi: the tracking adds a little.
+  record = env.task.tip_record()
+  writing = (record["move"] > 0) & (record["move"] < len(env.task.plan.moves) - 1)
+  assert np.abs(record["joint_vel"][writing]).max() < 1.1 * episode.JOINT_SPEED_LIMIT_RADPS
 
 
 def test_the_builtin_policy_writes_what_the_builtin_mode_writes():
