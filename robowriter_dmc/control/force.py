@@ -10,7 +10,8 @@ that learns where the surface really is,
   de/dt = v_seek                          while writing and not touching,
 
 an admittance of damping b (F measured): pressed too hard, the holder backs
-off at up to F*/b; with no contact while the plan writes, it seeks the
+off at up to F*/b (with the pen up, that is all it does: a lift lets the
+force go, and is not to be chased); with no contact while the plan writes, it seeks the
 surface faster, at v_seek (a guarded move; after 10 ms free, so a bounce
 does not count), on through the touch until the nib's spring holds 0.8 F*
 (its force, not the contact's, which spikes at a landing), and the
@@ -95,6 +96,11 @@ class NormalForceController:
     elif touching or (pen_down and self._free_steps <= _SEEK_AFTER_STEPS):
       # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
       error = min(max(self.setpoint_n - force_n, -self.setpoint_n), self.setpoint_n)
+      if not pen_down:
+        # Touching with the pen up (a lift leaving the paper, or a descent meeting a surface
+        # higher than planned) it only backs off: chasing the force a lift lets go, it
+        # pressed deeper at 0.1 m/s until the nib came free, and the arm jumped up then.
+        error = min(error, 0.0)
       rate = error / self.damping_nspm
     if rate:
       bound = self.max_correction_m  # plain floats: this runs every step

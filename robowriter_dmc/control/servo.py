@@ -55,16 +55,21 @@ class BuiltinController:
     q = data.qpos[kin.qpos_index]
     if sample.joint_pos is not None:
       # Joint space: aim the servo at the plan now with its velocity and torque
-      # fed forward, kp ctrl = kp q* + kv dq* + M qdd* + c(q, dq), so the error
+      # fed forward, kp ctrl = kp q* + kv w* + M qdd* + c(q, dq), so the error
       # it leaves is zero at any constant speed (and no step's lead to undo at
       # the end of the move, which the overdamped servo would take 0.2 s over).
+      # w* is the velocity over the coming step, dq* + qdd* dt / 2: the integrator
+      # moves the joint by its velocity at the step's end, and with dq* alone the
+      # servo lagged (kv/kp) qdd* dt / 2, 1.5 mrad where the approach handed over
+      # to the descent, which the IK then closed within a step (docs/ik.md).
       torque = np.zeros(model.nv)
       accel = np.zeros(model.nv)
       accel[kin.dof_index] = sample.joint_acc
       mujoco.mj_mulM(model, data, torque, accel)
       torque += data.qfrc_bias - data.qfrc_gravcomp  # c: the bias less the compensated gravity
       lead_s = self._step_and_lead_s - self._step_s
-      ctrl = sample.joint_pos + lead_s * sample.joint_vel + torque[kin.dof_index] / self._stiffness
+      velocity = sample.joint_vel + (0.5 * self._step_s) * sample.joint_acc
+      ctrl = sample.joint_pos + lead_s * velocity + torque[kin.dof_index] / self._stiffness
       return (ctrl - q) / self._step_and_lead_s  # the velocity `servo_targets` turns into ctrl
     tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
     return self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,

@@ -36,6 +36,8 @@ DEPTH_BELLY_M = 0.004
 _SLOPE = (WIDTH_BELLY_M - WIDTH_TIP_M) / DEPTH_BELLY_M  # 2 tan(a)
 # A turn's rate is read over this far either side, m.
 _TURN_WINDOW_M = 0.002
+# The depth pressed is smoothed in time by two centred moving averages of this each, s.
+DEPTH_SMOOTHING_S = 0.02
 
 
 def width_from_depth(depth_m):
@@ -148,3 +150,34 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
   height = np.asarray(surface.signed_distance(position[up]))
   depth[up] = nearest[up] * np.clip(1.0 - height / fade_m, 0.0, 1.0)
   return depth
+
+
+def smoothed_depths(depth, step_s, smoothing_s=DEPTH_SMOOTHING_S):
+  """The tick depths as the brush presses them: smoothed in time, with their rate.
+
+  The planned depth changes along the path, and so in time at the path's
+  speed: its turn term switches on within a sample (0.5 mm) where the
+  curvature window reaches a corner, which at 0.1 m/s would move the tip
+  1 mm along the normal in a few ticks (the arm's wrist took 400 rad/s^2 to
+  follow). Two centred moving averages of `smoothing_s` each make the depth's
+  rate continuous and bound its second derivative by the step over
+  smoothing_s^2 (1.2 mm over 20 ms: 3 m/s^2), without delaying it.
+
+  Args:
+    depth: (T,) depths at the plan's ticks, m (`tick_depths`).
+    step_s: the tick, s.
+    smoothing_s: each moving average's length, s.
+
+  Returns:
+    ((T,) depths, m, (T,) their rate of change, m/s).
+  """
+  depth = np.asarray(depth, dtype=float)
+  width = max(1, int(round(smoothing_s / step_s)))
+  kernel = np.convolve(np.full(width, 1.0 / width), np.full(width, 1.0 / width))
+  half = (len(kernel) - 1) // 2
+  # Held at the ends (at rest before and after the plan), centred: no delay.
+  padded = np.concatenate([np.full(half, depth[0]), depth, np.full(len(kernel) - 1 - half,
+                                                                    depth[-1])])
+  smoothed = np.convolve(padded, kernel, mode="valid") if len(depth) else depth
+  rate = np.gradient(smoothed, step_s) if len(smoothed) > 1 else np.zeros(len(smoothed))
+  return smoothed, rate

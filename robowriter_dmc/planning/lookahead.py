@@ -272,18 +272,19 @@ class BlendedTiming:
       path = geometry.round_corners(pieces, np.inf, step_m, self.corner_tolerance_m,
                                     self.sharp_corner_rad)
       speed, accel = self.pen_speed_mps, self.pen_accel_mps2
-      corners = np.flatnonzero(turning_angles(path) > self.sharp_corner_rad)
-      stretches = np.split(np.arange(len(path)), corners)
-      # Each stretch ends where the next begins: the corner vertex is shared.
-      paths = [path[np.r_[piece, piece[-1] + 1] if k < len(corners) else piece]
-               for k, piece in enumerate(stretches)]
+      paths = _split_at_corners(path, self.sharp_corner_rad)
       # A little smoothing makes each stretch's curvature continuous (the
       # curves' joins are only tangent-continuous), so the acceleration is too.
       paths = [geometry.smooth(p, self.path_smoothing_m, step_m) for p in paths]
       if surface is not None:
         paths = [surface.project(projection.layout_points(surface, p)) for p in paths]
     else:
-      paths = [geometry.round_corners(pieces, self.travel_corner_m, step_m)]
+      # A hop back onto the spot it left (the next stroke starts where the last ended) turns
+      # straight back at the top: each way is paced on its own, so the pen stops there and
+      # its velocity reverses through zero (one profile through the turn kept the speed the
+      # smoothing lends it, and flipped its direction in a tick: a jolt).
+      paths = _split_at_corners(geometry.round_corners(pieces, self.travel_corner_m, step_m),
+                                self.sharp_corner_rad)
       speed, accel = self.travel_speed_mps, self.travel_accel_mps2
     return [(p, self._law(p, speed, accel)) for p in paths]
 
@@ -308,6 +309,17 @@ class BlendedTiming:
       caps = caps / excess
       law = time_law(arc, forward_backward(arc, caps, accel, bend), self.smoothing_s)
     return law
+
+
+def _split_at_corners(path, sharp_rad):
+  """The stretches of a path between its vertices that turn more than `sharp_rad`.
+
+  Each stretch ends where the next begins: the corner vertex is shared.
+  """
+  corners = np.flatnonzero(turning_angles(path) > sharp_rad)
+  stretches = np.split(np.arange(len(path)), corners)
+  return [path[np.r_[piece, piece[-1] + 1] if k < len(corners) else piece]
+          for k, piece in enumerate(stretches)]
 
 
 def _joint_cap_excess(law, arc, joint_caps, reach_s):

@@ -20,15 +20,10 @@ import numpy as np
 from robowriter_dmc.control import force as force_lib
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.planning import brush as brush_lib
+from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.tasks import ink as ink_lib
 
-# SprungNib: its depth fades in over this height above the surface (each
-# descent is straight down), m ...
-_FADE_M = 0.01
-# ... and the spring's share of it is let go over this time when a stroke
-# ends (a smoothstep), so the nib leaves the paper before the hop turns sideways, s.
-_RELEASE_S = 0.02
 # The longest a stroke waits for the nib to touch (a seek of the largest
 # correction, 15 mm at 0.25 m/s, takes 60 ms), s.
 _HOLD_MAX_S = 0.1
@@ -96,11 +91,15 @@ class Brush(Ballpoint):
   """
 
   def prepare(self, plan, surface, pen_axis, lift_m, step_s):
-    del pen_axis, lift_m
+    del pen_axis
     ticks = plan.table()
-    self._depth = brush_lib.tick_depths(ticks["position"], ticks["velocity"],
-                                        ticks["pen_down"] & ticks["cartesian"], surface,
-                                        force=ticks["force"]).tolist()
+    # The press fades in over the whole descent (and out over the lift): over its last 1 cm
+    # alone the Dun's 3.6 mm made the tip come down 1.36 times as fast as the plan, and the
+    # joints decelerate as much faster.
+    depth, rate = brush_lib.smoothed_depths(brush_lib.tick_depths(
+        ticks["position"], ticks["velocity"], ticks["pen_down"] & ticks["cartesian"], surface,
+        fade_m=lift_m, force=ticks["force"]), step_s)
+    self._depth, self._depth_rate = depth.tolist(), rate.tolist()
     self._surface, self._step_s = surface, step_s
 
   def reset(self, surface):
@@ -113,7 +112,7 @@ class Brush(Ballpoint):
     normal = self._surface.normal_at(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
                                tip_pos=sample.tip_pos - self._depth[tick] * normal,
-                               tip_vel=sample.tip_vel)
+                               tip_vel=sample.tip_vel - self._depth_rate[tick] * normal)
 
   def touch(self, distance_m):
     if distance_m > ink_lib.CONTACT_M:
@@ -133,13 +132,16 @@ class SprungNib(Ballpoint):
   planned surface; `command` moves that target along the pen's axis (the
   way the nib slides, so the nib stays on its point where the surface is
   tilted under a vertical pen) by the depth the force controller asks for,
-  the spring's share faded in over the last `_FADE_M` of each descent and
-  let go over `_RELEASE_S` when a stroke ends; the surface's correction
-  fades with the height over the whole hop.
+  faded with the height over the whole hop: in over each descent, out over
+  each lift, from nothing at the hop's top (`_hop_weights`). (Over the last
+  1 cm alone, the spring's 5 mm made the holder come down 1.5 times as fast
+  as the plan, and the joints decelerate as much faster; let go over 20 ms
+  when a stroke ended, it took the wrist to 400 rad/s^2. Over the 5 cm, the
+  holder moves at most 1.1 times the plan's pace, and the nib leaves the
+  paper 4.5 mm up the lift, 0.1 mm across.)
 
-  Its `prepare` takes the planned surface (the height above it comes from
-  it), the pen axis, and the plan's pen-up height: the surface's correction
-  fades over it.
+  Its `prepare` takes the plan (the heights of its ticks above the planned
+  surface weigh the depth) and the pen axis.
 
   Args:
     pen: the sprung `entities.pen.Pen`.
@@ -151,8 +153,9 @@ class SprungNib(Ballpoint):
     self.setpoint_n = setpoint_n
 
   def prepare(self, plan, surface, pen_axis, lift_m, step_s):
-    del plan
-    self._step_s, self._lift_m, self._pen_axis = step_s, lift_m, pen_axis
+    del lift_m
+    self._step_s, self._pen_axis = step_s, pen_axis
+    self._weight = _hop_weights(plan.table(), surface).tolist()
     self._force = force_lib.NormalForceController(self.setpoint_n, pen_lib.NIB_STIFFNESS_NPM,
                                                   step_s)
     self.reset(surface)
@@ -163,11 +166,9 @@ class SprungNib(Ballpoint):
     self._nib_qpos = int(physics.bind(self.pen.nib_joint).qposadr)
 
   def reset(self, surface):
-    self._surface = surface
+    del surface
     self._force.reset()
     self.force_n = self._travel_m = 0.0
-    self._was_down = False
-    self._released_s = None  # time since the stroke ended, while letting go
     self._held_s = 0.0  # how long the plan's clock has waited for the nib to touch
 
   @property
@@ -194,29 +195,15 @@ class SprungNib(Ballpoint):
     return True
 
   def command(self, sample, time_s):
-    del time_s
-    if sample.tip_pos is None:
+    tick = int(round(time_s / self._step_s))
+    if sample.tip_pos is None or tick >= len(self._weight):
       return sample
     # Held before a stroke, the force controller writes already: it seeks the surface.
     depth = self._force.depth(self.force_n, sample.pen_down or self._held_s > 0.0,
                               spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m)
-    correction = self._force.correction_m  # where the surface is; the rest is the spring's
-    height = float(self._surface.signed_distance(sample.tip_pos))
-    near = min(1.0, max(0.0, 1.0 - height / _FADE_M))
-    # The correction over the whole hop: a 10 mm one faded over 10 mm doubled the lift's speed.
-    below_lift = min(1.0, max(0.0, 1.0 - height / self._lift_m))
-    if self._was_down and not sample.pen_down:
-      self._released_s = 0.0
-    self._was_down = sample.pen_down
-    pressing = 1.0
-    if self._released_s is not None:
-      if height > _FADE_M:  # clear of the surface: the next descent fades in again
-        self._released_s = None
-      else:  # let the spring go, quickly; the surface stays where it was found
-        self._released_s += self._step_s
-        u = min(1.0, self._released_s / _RELEASE_S)
-        pressing = 1.0 - u * u * (3.0 - 2.0 * u)
-    offset = below_lift * correction + near * pressing * (depth - correction)
+    # The spring's share and the surface's correction: a 10 mm correction faded over 10 mm
+    # doubled the lift's speed.
+    offset = depth * self._weight[tick]
     if offset == 0.0:
       return sample
     axis = self._pen_axis(sample.tip_pos)
@@ -236,3 +223,20 @@ class SprungNib(Ballpoint):
     press = self._travel_m = float(data.qpos[self._nib_qpos])
     width = ink_lib.PEN_LINE_WIDTH_M if total > force_lib.TOUCH_FORCE_N else 0.0
     return width, press, total
+
+
+def _hop_weights(ticks, surface):
+  """(T,) how much of the sprung nib's depth to press at each tick of the plan's table.
+
+  1 with the pen down, 0 in joint space, and on the way up and down between,
+  1 - h / h_top with h the height above the surface and h_top the highest of
+  that stretch of pen-up ticks: 0 at the top of every hop, and so where a
+  descent takes over from the approach and the return from the last lift
+  (over a sphere the top of a 5 cm lift is less than 5 cm from the surface).
+  """
+  weight = np.where(ticks["pen_down"], 1.0, 0.0)
+  for start, stop in geometry.runs(ticks["cartesian"] & ~ticks["pen_down"]):
+    height = np.maximum(np.asarray(surface.signed_distance(ticks["position"][start:stop])), 0.0)
+    top = float(height.max())
+    weight[start:stop] = np.clip(1.0 - height / top, 0.0, 1.0) if top > 0 else 1.0
+  return weight

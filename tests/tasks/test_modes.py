@@ -21,6 +21,7 @@ from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
 from tests import inkmls
 from tests import svgs
+from tests.tasks import test_writing
 
 _TEXT = {"plane_text": "Hi UR5e", "sphere_text": "Hi UR5e"}  # the *_name tasks: the fixed content
 _DRAWING = dict(svg=svgs.TINY, height=svgs.TINY_HEIGHT_M)  # the *_drawing tasks: a small one
@@ -98,3 +99,13 @@ def test_no_mode_faults(task_name, mode):
   finished = {c.name: c for c in checks.check_episode(env.task, task_name)}["finished"]
   assert env.task.fault is None and finished.passed, env.task.fault
   assert any(env.task.surface_offset.as_tuple()) != (mode == "external")  # moved, or not
+
+
+@pytest.mark.parametrize("mode", ["brush", "contact", "external", "offset"])
+@pytest.mark.parametrize("task_name", robowriter_dmc.ALL_TASKS)
+def test_no_mode_jolts_the_joints(task_name, mode):
+  # (Not with a jittered surface in contact: a seek for a surface lower than planned starts at
+  # 0.25 m/s at once, and the touch it ends in jolts the wrist.)
+  env = _finished(task_name, mode)
+  accel = test_writing.joint_accel_max(env.task.tip_record())
+  assert accel <= test_writing.JOINT_ACCEL_LIMIT_RADPS2, accel

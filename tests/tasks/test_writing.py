@@ -22,6 +22,16 @@ _CASES = {
     "plane_name_minjerk": ("plane_name", {"timing": "minjerk"}),
 }
 _TIME_LIMIT_S = 300.0
+# The largest joint acceleration anywhere in an episode, rad/s^2, measured from the simulation.
+JOINT_ACCEL_LIMIT_RADPS2 = 40.0
+
+
+def joint_accel_max(record):
+  """The largest joint acceleration, rad/s^2: the recorded joint velocities differenced step by
+  step (from rest before the first step)."""
+  velocity = np.concatenate([np.zeros((1, 6)), record["joint_vel"]])
+  time = np.concatenate([[0.0], record["time"]])
+  return float(np.abs(np.diff(velocity, axis=0) / np.diff(time)[:, None]).max())
 
 
 @functools.lru_cache(maxsize=None)
@@ -51,6 +61,13 @@ def test_the_episode_ends_back_at_the_start_pose_and_still(finished):
   assert np.abs(record["joint_vel"][-1]).max() < 5e-3
   assert record["time"][-1] < 0.8 * _TIME_LIMIT_S
   assert timestep.observation["progress"][0] == 1.0
+
+
+def test_the_joints_never_jolt(finished):
+  # Approach, hops, strokes and return, and the seams between them: no step of the joints'
+  # velocity (once 360 rad/s^2 where the approach handed over to the descent).
+  env, _, _ = finished
+  assert joint_accel_max(env.task.tip_record()) <= JOINT_ACCEL_LIMIT_RADPS2
 
 
 def test_ink_stays_in_the_area_away_from_the_base(finished):
