@@ -8,10 +8,14 @@ For the four tasks with their default content, under the look-ahead timing
 ("blended", the default) and the brief's minimum jerk: the simulated episode
 time and its pen-down part, wall time and real-time factor of the whole loop
 (planner + IK + physics + ink, no rendering, `runner.run_episode`), the tip's
-distance to the planned line and to the surface while writing, and the
-fastest joint, all measured from the simulation. For the blended plans, the
-time-optimal (TOPP-RA) pen-down time of the same paths under the same limits
-(pen speed, acceleration, joint speed), a lower bound, and our ratio to it.
+distance to the planned line and to the surface while writing, the fastest
+joint, and the largest joint acceleration (the recorded joint velocities
+differenced step by step, all episode and with the pen down), all measured
+from the simulation. For the blended plans, the time-optimal (TOPP-RA) time
+of the same paths under the limits the plan keeps, a lower bound, and our
+ratio to it: for the whole episode (the approach and the return in joint
+space, the strokes, the pen-up hops under the joints' 0.9 pi rad/s and
+25 rad/s^2: `toppra_bound.episode_time_lower_bound`) and for the strokes alone.
 Then our IK step against mink's on the same targets (bench/ik_vs_mink.py).
 """
 
@@ -30,12 +34,11 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), os.pardir))
 from bench import ik_vs_mink
+from bench import joint_accel
 from bench import toppra_bound
 import robowriter_dmc
 from robowriter_dmc import runner
 from robowriter_dmc.grading import report
-from robowriter_dmc.planning import episode
-from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.rendering import files
 
@@ -52,7 +55,9 @@ def _measure(task_name, timing):
   env = robowriter_dmc.load(task_name, task_kwargs={"timing": timing})
   run = runner.run_episode(env)
   figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  accel = np.abs(joint_accel.joint_accelerations(env.task.tip_record())).max()
   return env, dict(task=task_name, timing=timing, episode_s=run.simulated_s,
+                   joint_accel_max_radps2=float(accel),
                    pen_down_s=_pen_down_s(env.task.plan), wall_s=run.wall_s,
                    real_time_factor=run.real_time_factor,
                    line_rms_mm=figures.pen_down_line_error_rms_mm,
@@ -64,11 +69,8 @@ def _measure(task_name, timing):
 
 
 def _bound(task_name):
-  """TOPP-RA's pen-down time for the blended plan's paths, under its limits."""
-  limits = lookahead.BlendedTiming()
-  strokes = toppra_bound.plan_joint_paths(task_name)
-  return toppra_bound.path_time_lower_bound(strokes, limits.pen_speed_mps, limits.pen_accel_mps2,
-                                            episode.JOINT_SPEED_LIMIT_RADPS)
+  """TOPP-RA's times for the blended plan's paths, under its limits: a dict of seconds."""
+  return toppra_bound.episode_time_lower_bound(task_name)
 
 
 def _stroke_speeds(env, stroke):
@@ -100,18 +102,23 @@ def _plot(envs, path):
 
 
 def _table(rows):
-  lines = ["| task | timing | episode s | pen-down s | TOPP-RA bound s | ratio | wall s | "
-           "x real time | line RMS mm | line max mm | surface RMS mm | surface max mm | "
-           "joint max rad/s | joint accel max rad/s^2 (pen down) |",
-           "|---" * 14 + "|"]
+  lines = ["| task | timing | episode s | TOPP-RA bound s | ratio | pen-down s | "
+           "TOPP-RA pen-down bound s | ratio | wall s | x real time | line RMS mm | line max mm | "
+           "surface RMS mm | surface max mm | joint max rad/s | joint accel max rad/s^2 | "
+           "joint accel max rad/s^2 (pen down) |",
+           "|---" * 17 + "|"]
   for r in rows:
-    bound = f"{r['bound_s']:.1f}" if "bound_s" in r else ""
-    ratio = f"{r['pen_down_s'] / r['bound_s']:.2f}" if "bound_s" in r else ""
-    lines.append(f"| {r['task']} | {r['timing']} | {r['episode_s']:.1f} | {r['pen_down_s']:.1f} | "
-                 f"{bound} | {ratio} | {r['wall_s']:.2f} | {r['real_time_factor']:.0f} | "
+    bounds = ["", "", "", ""]
+    if "bound" in r:
+      total, down = r["bound"]["total"], r["bound"]["pen_down"]
+      bounds = [f"{total:.1f}", f"{r['episode_s'] / total:.2f}", f"{down:.1f}",
+                f"{r['pen_down_s'] / down:.2f}"]
+    lines.append(f"| {r['task']} | {r['timing']} | {r['episode_s']:.1f} | {bounds[0]} | "
+                 f"{bounds[1]} | {r['pen_down_s']:.1f} | {bounds[2]} | {bounds[3]} | "
+                 f"{r['wall_s']:.2f} | {r['real_time_factor']:.0f} | "
                  f"{r['line_rms_mm']:.3f} | {r['line_max_mm']:.3f} | {r['surface_rms_mm']:.3f} | "
                  f"{r['surface_max_mm']:.3f} | {r['joint_speed_max_radps']:.2f} | "
-                 f"{r['writing_joint_accel_max_radps2']:.1f} |")
+                 f"{r['joint_accel_max_radps2']:.1f} | {r['writing_joint_accel_max_radps2']:.1f} |")
   return "\n".join(lines)
 
 
@@ -131,7 +138,7 @@ def main():
     for timing in _TIMINGS:
       env, row = _measure(task_name, timing)
       if timing == "blended":
-        row["bound_s"] = _bound(task_name)
+        row["bound"] = _bound(task_name)
       rows.append(row)
       if task_name == "plane_name":
         plot_envs[timing] = env
@@ -143,8 +150,11 @@ def main():
   minjerk = {r["task"]: r for r in rows if r["timing"] == "minjerk"}
   for r in rows:
     if r["timing"] == "blended":
+      b = r["bound"]
       print(f"\n{r['task']}: blended / minjerk episode time "
-            f"{r['episode_s'] / minjerk[r['task']]['episode_s']:.2f}", end="")
+            f"{r['episode_s'] / minjerk[r['task']]['episode_s']:.2f}; TOPP-RA bound: approach "
+            f"{b['approach']:.2f} s, strokes {b['pen_down']:.2f} s, hops {b['hops']:.2f} s, "
+            f"return {b['return']:.2f} s", end="")
   # The other benchmark's own runner: bench/'s scripts are no API.
   ik_rows, _ = ik_vs_mink._benchmark("plane_name", {}, 20.0, False)  # noqa: SLF001
   print("\n\nIK step on plane_name's targets (kinematic loop, 10,000 steps):\n")

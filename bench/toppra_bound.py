@@ -64,8 +64,10 @@ from toppra import constraint as toppra_constraint
 
 import robowriter_dmc
 from robowriter_dmc.control import pen_kinematics
+from robowriter_dmc.planning import episode
 from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning import ik
+from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.robots import ur5e
 
@@ -174,7 +176,7 @@ def spline_deviation(points):
 
 
 def stroke_profile(points, joint_path, pen_speed_mps, pen_accel_mps2, joint_speed_radps=None,
-                   grid_per_sample=_GRID_PER_SAMPLE, rotated_boxes=0):
+                   grid_per_sample=_GRID_PER_SAMPLE, rotated_boxes=0, joint_accel_radps2=None):
   """The time-optimal rest-to-rest motion along one pen-down path, on one grid.
 
   Why it is a lower bound. The limits the writing profile must keep are the
@@ -215,6 +217,9 @@ def stroke_profile(points, joint_path, pen_speed_mps, pen_accel_mps2, joint_spee
       spaced; the samples (the spline's knots, where its curvature peaks: it
       is linear in s between them) are always gridpoints.
     rotated_boxes: extra acceleration boxes, see above; 0 is the plain box.
+    joint_accel_radps2: qdd_max, rad/s^2, on every joint, or None for none
+      (the pen-up hops': their joint path must then be smooth, solved at
+      every sample, since the spline's second derivative is what is limited).
 
   Returns:
     A `StrokeProfile`.
@@ -235,8 +240,9 @@ def stroke_profile(points, joint_path, pen_speed_mps, pen_accel_mps2, joint_spee
   rotated = np.full(2 * rotated_boxes, 1.0)
   speed_limit = np.concatenate([np.full(3, np.inf), [pen_speed_mps], joint_speed,
                                 np.inf * rotated])
-  accel_limit = np.concatenate([np.full(3, pen_accel_mps2), [np.inf], np.full(_NUM_JOINTS, np.inf),
-                                pen_accel_mps2 * rotated])
+  joint_accel = np.inf if joint_accel_radps2 is None else joint_accel_radps2
+  accel_limit = np.concatenate([np.full(3, pen_accel_mps2), [np.inf],
+                                np.full(_NUM_JOINTS, joint_accel), pen_accel_mps2 * rotated])
   constraints = [toppra_constraint.JointVelocityConstraint(speed_limit),
                  toppra_constraint.JointAccelerationConstraint(accel_limit)]
   fractions = np.arange(grid_per_sample) / grid_per_sample
@@ -260,7 +266,8 @@ def stroke_profile(points, joint_path, pen_speed_mps, pen_accel_mps2, joint_spee
 
 def stroke_time_lower_bound(points, joint_path, pen_speed_mps, pen_accel_mps2,
                             joint_speed_radps=None, grid_per_sample=_GRID_PER_SAMPLE,
-                            extrapolate=True, rotated_boxes=0, return_profile=False):
+                            extrapolate=True, rotated_boxes=0, return_profile=False,
+                            joint_accel_radps2=None):
   """The minimum time to write one pen-down path from rest to rest, seconds.
 
   See `stroke_profile` for why this is a lower bound.
@@ -280,11 +287,11 @@ def stroke_time_lower_bound(points, joint_path, pen_speed_mps, pen_accel_mps2,
     The duration in seconds; with `return_profile`, (duration, `StrokeProfile`).
   """
   args = (points, joint_path, pen_speed_mps, pen_accel_mps2, joint_speed_radps)
-  profile = stroke_profile(*args, grid_per_sample, rotated_boxes)
+  profile = stroke_profile(*args, grid_per_sample, rotated_boxes, joint_accel_radps2)
   duration = profile.duration_s
   if extrapolate:
     coarse = duration
-    profile = stroke_profile(*args, 2 * grid_per_sample, rotated_boxes)
+    profile = stroke_profile(*args, 2 * grid_per_sample, rotated_boxes, joint_accel_radps2)
     # Never above the finer grid's own time, should the excess not fall.
     duration = profile.duration_s - max(coarse - profile.duration_s, 0.0)
   return (duration, profile) if return_profile else duration
@@ -387,6 +394,76 @@ def plan_joint_paths(task_name, task_kwargs=None, ik_step_m=_IK_STEP_M,
     strokes.append((points, joints))
     q = joints[-1]
   return (strokes, env) if return_env else strokes
+
+
+def joint_move_time(q_start, q_end, joint_speed_radps, joint_accel_radps2):
+  """The minimum time between two joint poses at rest, every joint under the same limits, s.
+
+  The fastest joint's own bang-coast-bang (or bang-bang, if it never reaches the
+  speed limit): no motion is faster, and the straight line in joint space, the
+  other joints in step, takes exactly that.
+  """
+  distance = float(np.abs(np.asarray(q_end) - np.asarray(q_start)).max())
+  v, a = joint_speed_radps, joint_accel_radps2
+  if distance >= v * v / a:
+    return distance / v + v / a
+  return 2.0 * np.sqrt(distance / a)
+
+
+def hop_joint_paths(task, stride=4):
+  """The plan's pen-up paths, each (points, joint path), solved at every `stride`-th sample.
+
+  Each path's IK is solved at each kept sample (every 2 mm), warm-started from
+  the previous one, with the pen axis the task holds there: a smooth joint path,
+  as the joints' acceleration limit needs (see `stroke_profile`).
+  """
+  kinematics = task.kinematics.at
+  rest = episode.rest_pose(task.surface)
+  axis_mode = "normal" if task.pen_mode == "brush" else task.pen_mode
+  q, paths = rest, []
+  for move in task.plan.moves:
+    if not isinstance(move, plan_lib.PathMove) or move.pen_down:
+      continue
+    keep = np.unique(np.append(np.arange(0, len(move.points), stride), len(move.points) - 1))
+    points = move.points[keep]
+    axes = episode.pen_axes(axis_mode, task.surface, points)
+    axes = np.broadcast_to(axes, points.shape)
+    joints = []
+    for point, axis in zip(points, axes):
+      q = ik.solve(kinematics, q, point, target_axis=axis, rest_pose=rest)
+      joints.append(q)
+    paths.append((points, np.array(joints)))
+  return paths
+
+
+def episode_time_lower_bound(task_name, task_kwargs=None, grid_per_sample=_GRID_PER_SAMPLE):
+  """TOPP-RA's bound on the whole episode of a task's plan, under the limits the plan keeps.
+
+  The approach and the return: `joint_move_time` at 0.9 pi rad/s and the
+  UR5e's 25 rad/s^2. The strokes: `path_time_lower_bound` under the pen's
+  speed and acceleration and the writing's 0.75 pi rad/s per joint. The
+  pen-up hops: the same, under the travel speed and acceleration, 0.9 pi rad/s
+  and 25 rad/s^2 per joint. Each path from rest to rest, as the plan's are.
+
+  Returns:
+    A dict of seconds: approach, pen_down, hops, return, total.
+  """
+  env = robowriter_dmc.load(task_name, task_kwargs=task_kwargs)
+  env.reset()
+  task, limits = env.task, lookahead.BlendedTiming()
+  first, last = task.plan.moves[0], task.plan.moves[-1]
+  accel = ur5e.JOINT_ACCEL_LIMIT_RADPS2
+  approach = joint_move_time(first.q_start, first.q_end, episode.JOINT_MOVE_SPEED_RADPS, accel)
+  back = joint_move_time(last.q_start, last.q_end, episode.JOINT_MOVE_SPEED_RADPS, accel)
+  strokes = plan_joint_paths(task_name, task_kwargs)
+  pen_down = path_time_lower_bound(strokes, limits.pen_speed_mps, limits.pen_accel_mps2,
+                                   limits.joint_speed_radps, grid_per_sample)
+  hops = sum(stroke_time_lower_bound(points, joints, limits.travel_speed_mps,
+                                     limits.travel_accel_mps2, limits.travel_joint_speed_radps,
+                                     grid_per_sample, joint_accel_radps2=accel)
+             for points, joints in hop_joint_paths(task))
+  return {"approach": approach, "pen_down": pen_down, "hops": hops, "return": back,
+          "total": approach + pen_down + hops + back}
 
 
 def tip_error_max_m(kinematics, strokes):

@@ -72,5 +72,17 @@ class BuiltinController:
       ctrl = sample.joint_pos + lead_s * velocity + torque[kin.dof_index] / self._stiffness
       return (ctrl - q) / self._step_and_lead_s  # the velocity `servo_targets` turns into ctrl
     tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
-    return self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
-                                   tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
+    velocity = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
+                                       tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
+    if sample.joint_acc is None:
+      return velocity
+    # The joints' planned acceleration fed forward too, M qdd* / kp on the servo's target:
+    # the IK's velocity alone leaves the servo to find the torque from a lag, and it overshot
+    # the plan's 25 rad/s^2 by half where a hop's acceleration turned.
+    torque = np.zeros(model.nv)
+    accel = np.zeros(model.nv)
+    accel[kin.dof_index] = sample.joint_acc
+    mujoco.mj_mulM(model, data, torque, accel)
+    torque += data.qfrc_bias - data.qfrc_gravcomp
+    return (velocity + (0.5 * self._step_s) * sample.joint_acc
+            + torque[kin.dof_index] / (self._stiffness * self._step_and_lead_s))

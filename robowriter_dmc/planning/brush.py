@@ -111,7 +111,9 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
   Each stroke (a run of pen-down ticks) gets `profile.depths`, or, if it has
   a recorded force at every tick, `profile.pressed`; the depth
   fades in over the last `fade_m` of the descent before a stroke, and out
-  over the first of the lift after it, by the plan's height over the surface.
+  over the first of the lift after it, by the plan's height over the surface
+  (with `fade_m` None, over each stretch of pen-up ticks from its own highest:
+  nothing at a hop's top, where a descent takes over from the approach).
 
   Args:
     position, velocity: (T, 3) the plan's tip target (m) and velocity (m/s)
@@ -119,7 +121,7 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
     pen_down: (T,) bool, the plan's pen-down flag.
     surface: the planned `Surface`.
     profile: a `BrushProfile`; the default one if None.
-    fade_m: the height over which the depth fades in and out, m.
+    fade_m: the height over which the depth fades in and out, m, or None.
     force: (T,) the plan's recorded pen force, 0 to 1, NaN where it has
       none; or None.
   """
@@ -147,8 +149,13 @@ def tick_depths(position, velocity, pen_down, surface, profile=None, fade_m=0.01
   use_next = (to_next >= 0) & ((from_last < 0) | (to_next < from_last))
   nearest = np.where(use_next, depth[starts[next_run]], depth[stops[last_run] - 1])
   up = ~pen_down & np.any(position != 0.0, axis=1)
-  height = np.asarray(surface.signed_distance(position[up]))
-  depth[up] = nearest[up] * np.clip(1.0 - height / fade_m, 0.0, 1.0)
+  height = np.zeros(len(depth))
+  height[up] = np.asarray(surface.signed_distance(position[up]))
+  fade = np.full(len(depth), fade_m if fade_m is not None else np.inf)
+  if fade_m is None:
+    for start, stop in geometry.runs(up):
+      fade[start:stop] = max(float(height[start:stop].max()), 1e-9)
+  depth[up] = nearest[up] * np.clip(1.0 - height[up] / fade[up], 0.0, 1.0)
   return depth
 
 

@@ -1,12 +1,14 @@
 """The episode's plan: from the start pose to the first stroke, the strokes, and back.
 
 The strokes are planned by `plan.plan_strokes` under the timing policy; the
-look-ahead timing also gets a joint-speed cap along each path, from the
-task Jacobian walked in plan order (`ik.pen_speed_limits`), and so does the
+look-ahead timing also gets the joints' rates along each path, from the
+task Jacobian walked in plan order (`ik.joint_rates`), which bind its
+profile to the joints' speed and acceleration limits, and so does the
 recorded timing, whose replayed strokes are then all slowed by one factor
 (`recorded_timing.uniformly`). The approach and
 the return are straight lines in joint space between the start pose and IK
-solutions near the brief's rest pose.
+solutions near the brief's rest pose, each time-optimal under the joints'
+limits.
 """
 
 import dataclasses
@@ -17,19 +19,26 @@ from robowriter_dmc.planning import ik as ik_lib
 from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.planning import recorded_timing
+from robowriter_dmc.planning.surfaces import plane as plane_lib
 from robowriter_dmc.planning.surfaces import projection as projection_lib
 from robowriter_dmc.robots import ur5e
 
 PEN_MODES = ("vertical", "normal")
 # Planned writing keeps a quarter of the UR5e's joint speed in reserve.
 JOINT_SPEED_LIMIT_RADPS = 0.75 * ur5e.JOINT_SPEED_LIMIT_RADPS
-# Joint-space approach and return: the fastest joint's speed and acceleration,
-# the smoothing of the profile, and its resolution. The motion is fed forward
-# exactly, so it may come closer to the limit than the writing does.
-_JOINT_SPEED_RADPS = 0.9 * ur5e.JOINT_SPEED_LIMIT_RADPS
-_JOINT_ACCEL_RADPS2 = 15.0
-_JOINT_SMOOTHING_S = 0.05
+# Joint-space approach and return: the fastest joint's speed and acceleration
+# (the motion is fed forward exactly, so it may come closer to the limits than
+# the writing does: the servos overshoot the planned acceleration by 1 %), the
+# smoothing of the profile, and its resolution.
+JOINT_MOVE_SPEED_RADPS = 0.9 * ur5e.JOINT_SPEED_LIMIT_RADPS
+JOINT_MOVE_ACCEL_RADPS2 = 0.95 * ur5e.JOINT_ACCEL_LIMIT_RADPS2
+_JOINT_SMOOTHING_S = 0.02
 _JOINT_MOVE_SAMPLES = 200
+# With the pen along a curved surface's normal the plan keeps the joints' acceleration this much
+# further from the limit: the arm's spin about the pen, which the controller's posture task
+# moves and the plan's walk does not, couples into the wrist there, and the joints accelerated
+# up to 1.2 times as hard as planned on the spheres' hops.
+_TURNING_AXIS_RESERVE = 0.85
 _PEN_DOWN_AXIS = np.array([0.0, 0.0, -1.0])
 
 
@@ -70,36 +79,47 @@ def plan_episode(layout, surface, pen_mode, timing, kinematics, lift_m, clock_s)
     ValueError: if a stroke is out of the arm's reach.
   """
   if isinstance(timing, lookahead.BlendedTiming):
+    accel = timing.joint_accel_radps2
+    if pen_mode == "normal" and not isinstance(surface, plane_lib.Plane):
+      accel *= _TURNING_AXIS_RESERVE
     timing = dataclasses.replace(
-        timing, joint_speed_caps=_joint_speed_caps(layout, surface, pen_mode, kinematics))
+        timing, joint_rates=_joint_rates(layout, surface, pen_mode, kinematics),
+        joint_accel_radps2=accel)
   strokes = plan_lib.plan_strokes(layout, surface, timing, lift_m=lift_m)
   if isinstance(timing, recorded_timing.RecordedTiming):
     strokes, _ = recorded_timing.uniformly(strokes, timing.time_scale)
   return _from_start_and_back(strokes, surface, pen_mode, kinematics, clock_s)
 
 
-def _joint_speed_caps(layout, surface, pen_mode, kinematics):
-  """The timing's joint-speed cap: a function of each path, walked in plan order."""
+def _joint_rates(layout, surface, pen_mode, kinematics):
+  """The timing's joint rates (`ik.joint_rates`): a function of each path, walked in plan order."""
   first = surface.project(layout.strokes[0].segments[0][0])[0]
   rest = rest_pose(surface)
   state = {"q": ik_lib.solve(kinematics, rest, first, pen_axes(pen_mode, surface, first),
                              rest_pose=rest)}
 
-  def caps(points):
-    limits, state["q"] = ik_lib.pen_speed_limits(kinematics, state["q"], points,
-                                                  JOINT_SPEED_LIMIT_RADPS,
-                                                  pen_axes(pen_mode, surface, points))
-    return limits
-  return caps
+  def rates(points):
+    found, state["q"] = ik_lib.joint_rates(kinematics, state["q"], points,
+                                           pen_axes(pen_mode, surface, points))
+    return found
+  return rates
 
 
 def _joint_move(q_start, q_end):
-  """Approach or return: the fastest joint at most _JOINT_SPEED_RADPS, smoothed."""
+  """Approach or return: time-optimal in joint space, then smoothed.
+
+  A straight line, the fastest joint at its speed and acceleration limits
+  (`JOINT_MOVE_SPEED_RADPS`, `JOINT_MOVE_ACCEL_RADPS2`) and the others in
+  step: with every joint under the same limits, no motion between the two
+  poses at rest is faster than the fastest joint's own bang-coast-bang. The
+  smoothing (two moving averages of `_JOINT_SMOOTHING_S`) bounds the jerk and
+  keeps the acceleration within the limit (it averages it).
+  """
   distance = float(np.abs(np.asarray(q_end) - q_start).max())
   arc = np.linspace(0.0, distance, _JOINT_MOVE_SAMPLES)
-  caps = np.full(len(arc), _JOINT_SPEED_RADPS)
+  caps = np.full(len(arc), JOINT_MOVE_SPEED_RADPS)
   caps[[0, -1]] = 0.0
-  law = lookahead.time_law(arc, lookahead.forward_backward(arc, caps, _JOINT_ACCEL_RADPS2),
+  law = lookahead.time_law(arc, lookahead.forward_backward(arc, caps, JOINT_MOVE_ACCEL_RADPS2),
                            _JOINT_SMOOTHING_S)
   return plan_lib.JointMove(q_start=np.asarray(q_start), q_end=np.asarray(q_end), law=law)
 

@@ -177,25 +177,41 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
                      stride=10, newton_steps=2):
   """How fast the pen may go along a path before some joint reaches its speed limit.
 
+  `joint_speed_radps` over the largest of `joint_rates` at each point.
+
+  Args:
+    kinematics, q_start, points, target_axis, stride, newton_steps: as for `joint_rates`.
+    joint_speed_radps: the joints' speed limit, rad/s.
+
+  Returns:
+    ((N,) pen speed limits in m/s, (n,) joint angles at the path's end).
+  """
+  rates, q = joint_rates(kinematics, q_start, points, target_axis, stride, newton_steps)
+  return joint_speed_radps / np.maximum(np.abs(rates).max(axis=1), 1e-12), q
+
+
+def joint_rates(kinematics, q_start, points, target_axis=None, stride=10, newton_steps=2):
+  """The joints' rates along a path per unit pen speed: dq/ds, rad per metre of path.
+
   Walks the path with the arm (a few Newton steps per sampled point, warm-started
   from the previous one), and at each sampled point takes the pseudo-inverse of
   the task Jacobian: the map from the pen's velocity and its axis's turn to
   joint rates. At every point of the path that map (interpolated between the
   sampled points) takes a unit pen velocity along the path (the pen axis held,
   and turning with the path where it is given per point) to joint rates: the
-  limit there is `joint_speed_radps` over the largest rate.
+  pen at speed v moves the joints at v dq/ds (and accelerates them at
+  dq/ds d2s/dt2 + d2q/ds2 v^2, `lookahead`).
 
-  The map is interpolated, not the limit: the Jacobian changes slowly along the
+  The map is interpolated, not the rates: the Jacobian changes slowly along the
   path, with the arm's pose, but the path's direction and the axis's turn can
   change within a stride (round a letter's bowl on a standing mug, where one
-  direction costs the wrist ten times the other), and a limit interpolated
-  between samples would miss the dips between them.
+  direction costs the wrist ten times the other), and rates interpolated
+  between samples would miss the peaks between them.
 
   Args:
     kinematics: function q -> (tip_pos, jac_pos, tip_axis, jac_rot).
     q_start: (n,) joint angles near the path's first point, rad.
     points: (N, 3) the path, m.
-    joint_speed_radps: the joints' speed limit, rad/s.
     target_axis: (3,) the pen axis held along the path, (N, 3) one per point,
       or None.
     stride: walk the arm to every `stride`-th point; the map is interpolated
@@ -203,7 +219,7 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
     newton_steps: position steps per sampled point.
 
   Returns:
-    ((N,) pen speed limits in m/s, (n,) joint angles at the path's end).
+    ((N, n) joint rates, rad/m, signed, (n,) joint angles at the path's end).
   """
   points = np.asarray(points, dtype=float)
   picked = np.unique(np.concatenate([np.arange(0, len(points), stride), [len(points) - 1]]))
@@ -232,9 +248,8 @@ def pen_speed_limits(kinematics, q_start, points, joint_speed_radps, target_axis
       inverse = np.concatenate((inverse[:, :3], inverse[:, 3:] @ _normal_basis(state[2])), axis=1)
     maps.append(inverse[:, :3] if turns is None else inverse)
   wanted = tangents if turns is None else np.concatenate((tangents, turns), axis=1)
-  rates = np.abs(np.einsum("pij,pj->pi", _interpolated(np.array(maps), picked, len(points)),
-                           wanted))
-  return joint_speed_radps / np.maximum(rates.max(axis=1), 1e-12), q
+  rates = np.einsum("pij,pj->pi", _interpolated(np.array(maps), picked, len(points)), wanted)
+  return rates, q
 
 
 def _interpolated(values, at, count):

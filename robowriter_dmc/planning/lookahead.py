@@ -23,6 +23,7 @@ import numpy as np
 
 from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning.surfaces import projection
+from robowriter_dmc.robots import ur5e
 
 # The clock of the time law: the controller's 500 Hz.
 _CLOCK_S = 0.002
@@ -41,10 +42,16 @@ _JOINT_RETIMES = 8
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class SampledLaw:
-  """A time law tabulated on a uniform clock: s and ds/dt every `clock_s`."""
+  """A time law tabulated on a uniform clock: s and ds/dt every `clock_s`.
+
+  `joint_accel`, if given, is the joints' acceleration the law asks of the
+  arm over each tick, (T, n) rad/s^2 (`BlendedTiming` with `joint_rates`):
+  the controller feeds it forward.
+  """
   s: np.ndarray
   speed: np.ndarray
   clock_s: float = _CLOCK_S
+  joint_accel: Optional[np.ndarray] = None
 
   @property
   def length(self):
@@ -69,6 +76,16 @@ class SampledLaw:
       return 0.0
     i = int(x)
     return float((self.speed[i + 1] - self.speed[i]) / self.clock_s)
+
+  def joint_accel_at(self, t):
+    """(n,) the joints' planned acceleration over the tick under way at time t, or None
+    (zeros outside the law; None for a law without `joint_accel`)."""
+    if self.joint_accel is None:
+      return None
+    i = int(round(t / self.clock_s))
+    if not 0 <= i < len(self.joint_accel):
+      return np.zeros(self.joint_accel.shape[1])
+    return self.joint_accel[i]
 
 
 def turning_angles(points):
@@ -121,13 +138,16 @@ def speed_caps(points, speed_mps, accel_mps2, junction_deviation_m, curvature_wi
   return caps
 
 
-def forward_backward(arc, caps, accel_mps2, bend=None):
-  """(N,) the fastest speeds under the caps that speed up and slow down within the limit.
+def forward_backward(arc, caps, accel_mps2, bend=None, joint=None):
+  """(N,) the fastest speeds under the caps that speed up and slow down within the limits.
 
   Between vertices v^2 changes by at most 2 a_t ds. With the path's curvature
   `bend` given, the tangential part shares the limit with the sideways one
   (the friction circle): a_t = sqrt(a^2 - (v^2 kappa)^2), never below a fifth
-  of a, so a profile on a curve's speed cap can still leave it.
+  of a, so a profile on a curve's speed cap can still leave it. With `joint`,
+  the (c, d) of `joint_accel_limits`, the tangential acceleration also keeps
+  every joint within its limit: d2s/dt2 within [max_j(-c_j - d_j v^2),
+  min_j(c_j - d_j v^2)] (the caps must keep v^2 under its `x_max`).
   """
   speed_squared = np.asarray(caps, dtype=float)**2
   ds = np.diff(arc)
@@ -137,12 +157,61 @@ def forward_backward(arc, caps, accel_mps2, bend=None):
     sideways = speed_squared[i] * bend[i]
     return max(np.sqrt(max(accel_mps2**2 - sideways**2, 0.0)), _MIN_TANGENTIAL * accel_mps2)
 
+  c, d = joint if joint is not None else (None, None)
   for i in range(1, len(speed_squared)):
+    up = tangential(i - 1)
+    if c is not None:
+      up = min(up, float((c[i - 1] - d[i - 1] * speed_squared[i - 1]).min()))
     speed_squared[i] = min(speed_squared[i],
-                           speed_squared[i - 1] + 2 * tangential(i - 1) * ds[i - 1])
+                           max(speed_squared[i - 1] + 2 * up * ds[i - 1], 0.0))
   for i in range(len(speed_squared) - 2, -1, -1):
-    speed_squared[i] = min(speed_squared[i], speed_squared[i + 1] + 2 * tangential(i + 1) * ds[i])
+    down = tangential(i + 1)
+    if c is not None:
+      down = min(down, float((c[i + 1] + d[i + 1] * speed_squared[i + 1]).min()))
+    speed_squared[i] = min(speed_squared[i],
+                           max(speed_squared[i + 1] + 2 * down * ds[i], 0.0))
   return np.sqrt(speed_squared)
+
+
+def joint_accel_limits(rates, arc, accel_radps2):
+  """The pen's tangential acceleration bounds, per vertex, that keep the joints within a limit.
+
+  With r = dq/ds the joints' rates per unit pen speed (`ik.joint_rates`) and
+  r' = dr/ds, the pen at speed v and tangential acceleration d2s/dt2 moves
+  the joints at r v and accelerates them at r d2s/dt2 + r' v^2. Keeping
+  |r_j d2s/dt2 + r'_j v^2| <= A for a joint with r_j != 0 is
+  -c_j - d_j v^2 <= d2s/dt2 <= c_j - d_j v^2, c_j = A / |r_j|,
+  d_j = sign(r_j) r'_j / |r_j|.
+
+  Args:
+    rates: (N, n) r at each vertex, rad/m.
+    arc: (N,) the vertices' arc length, m.
+    accel_radps2: A, rad/s^2.
+
+  Returns:
+    (c, d, x_max): (N, n), (N, n), and (N,) the largest v^2 (m^2/s^2) at which some
+    tangential acceleration keeps every joint within A (the "maximum velocity
+    curve": where a joint's r' v^2 alone exceeds what the others let d2s/dt2
+    make up for, as a curve's v^2 kappa <= a).
+  """
+  rates = np.asarray(rates, dtype=float)
+  spacing = np.maximum(np.gradient(np.asarray(arc, dtype=float)), 1e-9)[:, None]
+  curl = np.gradient(rates, axis=0) / spacing if len(rates) > 1 else np.zeros_like(rates)
+  size = np.abs(rates)
+  live = size > 1e-9
+  moving = np.where(live, size, 1.0)
+  c = np.where(live, accel_radps2 / moving, np.inf)
+  d = np.where(live, np.sign(rates) * curl / moving, 0.0)
+  # Some d2s/dt2 fits every joint's range iff for every pair (j, k):
+  # -c_j - d_j x <= c_k - d_k x, that is (d_k - d_j) x <= c_j + c_k.
+  gap = d[:, None, :] - d[:, :, None]
+  room = c[:, :, None] + c[:, None, :]
+  with np.errstate(divide="ignore", invalid="ignore"):
+    pairs = np.where(gap > 0, room / np.where(gap > 0, gap, 1.0), np.inf)
+    # A joint the path does not move (r_j = 0) still turns at r'_j v^2.
+    still = np.where(~live & (np.abs(curl) > 0), accel_radps2 / np.abs(curl), np.inf)
+  x_max = np.minimum(pairs.min(axis=(1, 2)), still.min(axis=1))
+  return np.where(live, c, 1e300), d, x_max
 
 
 def _box(values, width):
@@ -226,14 +295,31 @@ class BlendedTiming:
     path_smoothing_m: the Gaussian's sigma that smooths each stretch between
       stops, 0.5 mm.
     curvature_window_m: the span over which curvature is measured, 1 mm.
-    travel_speed_mps: pen-up speed limit, 0.5 m/s.
-    travel_accel_mps2: pen-up acceleration, 6 m/s^2.
+    travel_speed_mps: pen-up speed limit, 1 m/s (the UR5e's tool speed limit).
+    travel_accel_mps2: pen-up acceleration, 10 m/s^2: a ceiling; the joints'
+      acceleration binds the hops first.
     travel_corner_m: radius of the rounded corners of a pen-up hop (lift,
       across, down), 5 cm.
-    smoothing_s: each of the two moving averages on the velocity, 20 ms:
+    travel_smoothing_m: the Gaussian's sigma that smooths a hop after its
+      corners are rounded, 5 mm: continuous curvature.
+    smoothing_s: each of the two moving averages on the velocity, 15 ms:
       jerk at most 2 a / smoothing, continuous acceleration.
-    joint_speed_caps: optional function (N, 3) points -> (N,) m/s, the pen
-      speed at which the fastest joint reaches its limit there.
+    joint_speed_radps: the joints' speed limit while writing, 0.75 pi rad/s
+      (a quarter of the UR5e's kept in reserve).
+    travel_joint_speed_radps: the joints' speed limit on pen-up hops,
+      0.9 pi rad/s.
+    joint_accel_radps2: the joints' acceleration the profile keeps to,
+      22.5 rad/s^2: a tenth of the UR5e's 25 kept in reserve, for what the
+      arm does that the plan's model of it does not (docs/timing.md).
+    joint_rates: optional function (N, 3) points -> (N, n) the joints' rates
+      per unit pen speed along the path, rad/m (`ik.joint_rates`): with it,
+      the joints' limits bind the profile too. Called once per path, in
+      plan order.
+    landing_speed_mps, landing_height_m: if the speed is given, a descent
+      (a pen-up path that ends on the surface) comes down its last
+      `landing_height_m` at most this fast: a sprung nib that touches the
+      paper at the hops' full pace jolts the arm (the task sets it with
+      contact).
   """
   pen_speed_mps: float = 0.3
   pen_accel_mps2: float = 3.0
@@ -242,16 +328,23 @@ class BlendedTiming:
   sharp_corner_rad: float = np.pi / 4
   path_smoothing_m: float = 0.0005
   curvature_window_m: float = 0.001
-  travel_speed_mps: float = 0.5
-  travel_accel_mps2: float = 6.0
+  travel_speed_mps: float = 1.0
+  travel_accel_mps2: float = 10.0
   travel_corner_m: float = 0.05
-  smoothing_s: float = 0.02
-  joint_speed_caps: Optional[Callable] = None
+  travel_smoothing_m: float = 0.005
+  smoothing_s: float = 0.015
+  joint_speed_radps: float = 0.75 * ur5e.JOINT_SPEED_LIMIT_RADPS
+  travel_joint_speed_radps: float = 0.9 * ur5e.JOINT_SPEED_LIMIT_RADPS
+  joint_accel_radps2: float = 0.9 * ur5e.JOINT_ACCEL_LIMIT_RADPS2
+  joint_rates: Optional[Callable] = None
+  landing_speed_mps: Optional[float] = None
+  landing_height_m: float = 0.007
 
   def __post_init__(self):
     for name in ("pen_speed_mps", "pen_accel_mps2", "junction_deviation_m", "corner_tolerance_m",
                  "sharp_corner_rad", "path_smoothing_m", "curvature_window_m", "travel_speed_mps",
-                 "travel_accel_mps2", "smoothing_s"):
+                 "travel_accel_mps2", "travel_smoothing_m", "smoothing_s", "joint_speed_radps",
+                 "travel_joint_speed_radps", "joint_accel_radps2"):
       if not getattr(self, name) > 0:
         raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
     if not self.travel_corner_m >= 0:
@@ -285,30 +378,92 @@ class BlendedTiming:
       # smoothing lends it, and flipped its direction in a tick: a jolt).
       paths = _split_at_corners(geometry.round_corners(pieces, self.travel_corner_m, step_m),
                                 self.sharp_corner_rad)
+      # The rounding's curvature steps where it meets a straight piece: at speed, a step of the
+      # joints' acceleration (0 to 25 rad/s^2 within a tick), which the servos overshot by half.
+      # Smoothed, its curvature is continuous; and each hop is stretched back up to the height
+      # it had (the smoothing cut the top of a short one by up to 2.6 mm).
+      paths = [_kept_height(geometry.smooth(p, self.travel_smoothing_m, step_m), p, surface)
+               for p in paths]
       speed, accel = self.travel_speed_mps, self.travel_accel_mps2
-    return [(p, self._law(p, speed, accel)) for p in paths]
+      if self.landing_speed_mps is not None and surface is not None:
+        return [(p, self._law(p, speed, accel, pen_down, self._landing_caps(p, surface)))
+                for p in paths]
+    return [(p, self._law(p, speed, accel, pen_down)) for p in paths]
 
-  def _law(self, path, speed, accel):
-    extra = self.joint_speed_caps(path) if self.joint_speed_caps else None
+  def _landing_caps(self, path, surface):
+    """(N,) the landing's speed caps along a pen-up path (inf where none), or None."""
+    if abs(float(surface.signed_distance(path[-1]))) > 1e-6:
+      return None  # not a descent: it ends above the surface
+    to_go = geometry.cumulative_length(path)[-1] - geometry.cumulative_length(path)
+    return np.where(to_go <= self.landing_height_m, self.landing_speed_mps, np.inf)
+
+  def joint_speed_caps(self, path, pen_down=True):
+    """((N,) the pen speed at which the fastest joint reaches its speed limit, m/s, (N, n) the
+    joints' rates, rad/m) along `path`; (None, None) without `joint_rates`."""
+    if self.joint_rates is None:
+      return None, None
+    rates = np.asarray(self.joint_rates(path))
+    limit = self.joint_speed_radps if pen_down else self.travel_joint_speed_radps
+    return limit / np.maximum(np.abs(rates).max(axis=1), 1e-12), rates
+
+  def _law(self, path, speed, accel, pen_down=True, landing=None):
+    extra, rates = self.joint_speed_caps(path, pen_down)
+    if landing is not None:
+      extra = landing if extra is None else np.minimum(extra, landing)
     bend = curvature(path, self.curvature_window_m)
+    arc = geometry.cumulative_length(path)
+    joint = None
+    if rates is not None:
+      c, d, x_max = joint_accel_limits(rates, arc, self.joint_accel_radps2)
+      extra, joint = np.minimum(extra, np.sqrt(x_max)), (c, d)
     caps = speed_caps(path, speed, accel, self.junction_deviation_m, self.curvature_window_m,
                       extra, bend)
-    arc = geometry.cumulative_length(path)
-    law = time_law(arc, forward_backward(arc, caps, accel, bend), self.smoothing_s)
-    if extra is None:
+    law = time_law(arc, forward_backward(arc, caps, accel, bend, joint), self.smoothing_s)
+    if rates is None:
       return law
     # The smoothing averages the speed over 2 smoothing_s (40 ms), which lifts it over a narrow
     # dip of the caps. The pen's own caps may give that much (the smoothing is what bounds its
     # jerk), the joints' may not (it is the arm's limit, which the grader checks): where the
     # smoothed law exceeds it, the caps within the smoothing's reach come down by the excess,
     # and the law is planned again. A law that keeps under the joints' cap is left as it was.
+    # The same for the joints' acceleration, which the smoothing averages too: over it, the
+    # whole path is planned again with the limit lowered by the excess.
+    limit = self.joint_accel_radps2
     for _ in range(_JOINT_RETIMES):
       excess = _joint_cap_excess(law, arc, extra, 2 * self.smoothing_s)
-      if excess is None:
+      over = _joint_accel_excess(law, arc, rates, self.joint_accel_radps2)
+      if excess is None and over is None:
         break
-      caps = caps / excess
-      law = time_law(arc, forward_backward(arc, caps, accel, bend), self.smoothing_s)
-    return law
+      if excess is not None:
+        caps = caps / excess
+      if over is not None:
+        limit /= over
+        c, d, x_max = joint_accel_limits(rates, arc, limit)
+        joint, caps = (c, d), np.minimum(caps, np.sqrt(x_max))
+      law = time_law(arc, forward_backward(arc, caps, accel, bend, joint), self.smoothing_s)
+    return dataclasses.replace(law, joint_accel=_planned_joint_accel(law, arc, rates, True))
+
+
+def _kept_height(smoothed, path, surface):
+  """`smoothed` with its height over `surface` scaled so that its top is `path`'s again.
+
+  The height is along the ray the layout projects each point by (straight up
+  over a plane or a sphere written from above): its ends, on the surface or at
+  the top of a lift, stay where they are. Without a surface, `smoothed`.
+  """
+  if surface is None:
+    return smoothed
+
+  def under(points):
+    return surface.project(projection.layout_points(surface, points))
+
+  below = under(smoothed)
+  height = np.linalg.norm(smoothed - below, axis=1)
+  top = float(height.max())
+  wanted = float(np.linalg.norm(path - under(path), axis=1).max())
+  if not top > 0 or wanted <= top:
+    return smoothed
+  return below + (smoothed - below) * (wanted / top)
 
 
 def _split_at_corners(path, sharp_rad):
@@ -320,6 +475,33 @@ def _split_at_corners(path, sharp_rad):
   stretches = np.split(np.arange(len(path)), corners)
   return [path[np.r_[piece, piece[-1] + 1] if k < len(corners) else piece]
           for k, piece in enumerate(stretches)]
+
+
+def _planned_joint_accel(law, arc, rates, over_the_tick=False):
+  """(T, n) the joints' acceleration along a law, rad/s^2: r d2s/dt2 + r' v^2
+  (`joint_accel_limits`), r and r' interpolated at each tick's arc length.
+
+  d2s/dt2 is the speed's slope at each tick (central), or with `over_the_tick`
+  over the tick that starts there (what the controller feeds forward; 0 on the
+  last).
+  """
+  spacing = np.maximum(np.gradient(arc), 1e-9)[:, None]
+  curl = np.gradient(rates, axis=0) / spacing
+  if over_the_tick:
+    along = np.append(np.diff(law.speed), 0.0) / law.clock_s
+  else:
+    along = np.gradient(law.speed, law.clock_s)
+  r = np.stack([np.interp(law.s, arc, rates[:, j]) for j in range(rates.shape[1])], axis=1)
+  rp = np.stack([np.interp(law.s, arc, curl[:, j]) for j in range(rates.shape[1])], axis=1)
+  return r * along[:, None] + rp * (law.speed**2)[:, None]
+
+
+def _joint_accel_excess(law, arc, rates, limit_radps2):
+  """By how much a law's joint accelerations exceed the limit anywhere, or None if nowhere."""
+  if len(law.s) < 3:
+    return None
+  over = float(np.abs(_planned_joint_accel(law, arc, rates)).max()) / limit_radps2
+  return over if over > 1.0 + _JOINT_CAP_TOLERANCE else None
 
 
 def _joint_cap_excess(law, arc, joint_caps, reach_s):

@@ -24,7 +24,8 @@ from robowriter_dmc.planning.surfaces import projection
 TIMINGS = {"blended": lookahead.BlendedTiming, "minjerk": timing_lib.MinJerkTiming,
            "recorded": recorded_timing.RecordedTiming}
 # The timing policies' fields that are not task options.
-_NOT_OPTIONS = ("joint_speed_caps", "time_scale")
+_NOT_OPTIONS = ("joint_rates", "joint_speed_radps", "travel_joint_speed_radps",
+                "joint_accel_radps2", "time_scale")
 
 
 def make_timing(name, **params):
@@ -58,8 +59,11 @@ class PlanSample:
   Attributes:
     pen_down: whether the pen should be writing.
     tip_pos, tip_vel: pen-tip target (m) and its velocity (m/s), or None.
-    joint_pos, joint_vel, joint_acc: joint target (rad), velocity (rad/s)
-      and acceleration (rad/s^2), or None.
+    joint_pos, joint_vel: joint target (rad) and velocity (rad/s), or None.
+    joint_acc: the joints' acceleration (rad/s^2) over the step under way: a
+      joint move's, or the one a Cartesian move's timing planned for the arm
+      along it (`lookahead.BlendedTiming` with the arm's joint rates); None
+      if the plan has none.
   """
   pen_down: bool
   tip_pos: Optional[np.ndarray] = None
@@ -117,10 +121,12 @@ class PathMove:
     (u0, v0, w0), (u1, v1, w1) = self._tangents[i], self._tangents[i + 1]
     u, v, w = u0 + f * (u1 - u0), v0 + f * (v1 - v0), w0 + f * (w1 - w0)
     scale = speed / max(math.sqrt(u * u + v * v + w * w), 1e-12)
+    planned = getattr(self.law, "joint_accel_at", None)
     return PlanSample(pen_down=self.pen_down,
                       tip_pos=np.array((x0 + f * (x1 - x0), y0 + f * (y1 - y0),
                                         z0 + f * (z1 - z0))),
-                      tip_vel=np.array((u * scale, v * scale, w * scale)))
+                      tip_vel=np.array((u * scale, v * scale, w * scale)),
+                      joint_acc=None if planned is None else planned(t))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -183,6 +189,7 @@ class Plan:
     table = dict(move=np.zeros(ticks, int), position=np.zeros((ticks, 3)),
                  velocity=np.zeros((ticks, 3)), cartesian=np.zeros(ticks, bool),
                  pen_down=np.zeros(ticks, bool), force=np.full(ticks, np.nan))
+    joint_acc = [None] * ticks  # the Cartesian ticks' planned joint accelerations, if any
     for tick in range(ticks):
       k, sample = self._sample(tick * clock_s)
       table["move"][tick] = k
@@ -190,6 +197,7 @@ class Plan:
         table["cartesian"][tick] = True
         table["position"][tick], table["velocity"][tick] = sample.tip_pos, sample.tip_vel
         table["pen_down"][tick] = sample.pen_down
+        joint_acc[tick] = sample.joint_acc
         if self.moves[k].force is not None:
           table["force"][tick] = self.moves[k].force_at(tick * clock_s - self._starts[k])
     for column in table.values():
@@ -199,7 +207,7 @@ class Plan:
     for tick in np.flatnonzero(table["cartesian"]).tolist():
       self._tick_samples[tick] = (int(table["move"][tick]), PlanSample(
           pen_down=bool(table["pen_down"][tick]), tip_pos=table["position"][tick],
-          tip_vel=table["velocity"][tick]))
+          tip_vel=table["velocity"][tick], joint_acc=joint_acc[tick]))
     return table
 
   def move_index(self, t):

@@ -8,7 +8,7 @@ episode, the smallest that keeps every stroke within the limits the
 look-ahead timing writes under:
 
 - the pen speed, `pen_speed_mps`, and the arm's joint-speed cap along the
-  path (`joint_speed_caps`, as the look-ahead has it);
+  path (`joint_rates`, as the look-ahead has it);
 - the pen acceleration along and across the path together,
   sqrt(a_t^2 + (v^2 kappa)^2) <= `pen_accel_mps2`.
 
@@ -134,8 +134,9 @@ class RecordedTiming(lookahead.BlendedTiming):
     vertex_arc = np.concatenate([[0.0], np.cumsum([geometry.polyline_length(p)
                                                    for p in pieces])])
     caps = np.full(len(path), self.pen_speed_mps)
-    if self.joint_speed_caps is not None:
-      caps = np.minimum(caps, self.joint_speed_caps(path))
+    joint_caps, _ = self.joint_speed_caps(path)
+    if joint_caps is not None:
+      caps = np.minimum(caps, joint_caps)
     at_pace = replayed(vertex_arc, stroke.time_s, self.smoothing_s)
     needed = needed_scale(at_pace, path, caps, self.pen_accel_mps2, self.curvature_window_m)
     law = replay_law(vertex_arc, np.asarray(stroke.time_s, dtype=float), self.smoothing_s,

@@ -21,6 +21,8 @@ REST_POSE = np.array([-1.57, -1.57, 1.57, -1.57, -1.57, 0.0])
 LEVEL_REST_POSE = np.array([-1.57, -1.57, 1.57, 0.0, 1.57, 0.0])
 # The UR5e's joint speed limit (every joint), rad/s.
 JOINT_SPEED_LIMIT_RADPS = np.pi
+# The joint acceleration every plan keeps to (every joint), rad/s^2.
+JOINT_ACCEL_LIMIT_RADPS2 = 25.0
 
 # Constants: a caller that changes its copy in place must not change everyone's.
 for _pose in (START_POSE, REST_POSE):

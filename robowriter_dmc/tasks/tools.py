@@ -2,7 +2,9 @@
 
 A tool carries its pen (`pen`: the `entities.pen.Pen` the task attaches to
 the arm's flange), and learns the episode's plan once the task has made it
-(`prepare`). The task steps every tool alike, through three calls:
+(`prepare`), which it makes with the timing the tool asks for (`timing_for`:
+the sprung nib lands each descent gently). The task steps every tool alike,
+through three calls:
 
 - `command(sample)`: the plan's target, pressed as the tool needs;
 - `touch(distance_m)`: after the step, (ink width, press, force) where the
@@ -15,15 +17,22 @@ plans and inks as wide as the depth it reached; `SprungNib` touches the
 surface for real and holds the force (`force.NormalForceController`).
 """
 
+import dataclasses
+
 import numpy as np
 
 from robowriter_dmc.control import force as force_lib
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.planning import brush as brush_lib
 from robowriter_dmc.planning import geometry
+from robowriter_dmc.planning import lookahead
 from robowriter_dmc.planning import plan as plan_lib
 from robowriter_dmc.tasks import ink as ink_lib
 
+# The look-ahead's descents come down their last 2 mm past the spring's share at most this
+# fast, m and m/s.
+_LANDING_M = 0.002
+_LANDING_MPS = 0.1
 # The longest a stroke waits for the nib to touch (a seek of the largest
 # correction, 15 mm at 0.25 m/s, takes 60 ms), s.
 _HOLD_MAX_S = 0.1
@@ -54,6 +63,11 @@ class Ballpoint:
       lift_m: the plan's pen-up height, m.
       step_s: the control step (the plan's tick), s.
     """
+
+  def timing_for(self, timing, lift_m):
+    """The timing policy the plan is made with for this tool: `timing` itself."""
+    del lift_m
+    return timing
 
   def bind(self, physics):
     """Caches what the tool reads of a (newly compiled) physics."""
@@ -90,15 +104,24 @@ class Brush(Ballpoint):
     pen: its `entities.pen.Pen` (the brush's handle on the flange).
   """
 
+  def timing_for(self, timing, lift_m):
+    """The look-ahead timing with the joints' acceleration lowered by the press's stretch of
+    the hops (up to the belly's 4 mm over the lift: `prepare`)."""
+    if not isinstance(timing, lookahead.BlendedTiming):
+      return timing
+    return dataclasses.replace(
+        timing, joint_accel_radps2=timing.joint_accel_radps2 / (
+            1.0 + brush_lib.DEPTH_BELLY_M / lift_m))
+
   def prepare(self, plan, surface, pen_axis, lift_m, step_s):
-    del pen_axis
+    del pen_axis, lift_m
     ticks = plan.table()
-    # The press fades in over the whole descent (and out over the lift): over its last 1 cm
-    # alone the Dun's 3.6 mm made the tip come down 1.36 times as fast as the plan, and the
-    # joints decelerate as much faster.
+    # The press fades in over the whole descent (and out over the lift), from nothing at the
+    # hop's top: over its last 1 cm alone the Dun's 3.6 mm made the tip come down 1.36 times
+    # as fast as the plan, and the joints decelerate as much faster.
     depth, rate = brush_lib.smoothed_depths(brush_lib.tick_depths(
         ticks["position"], ticks["velocity"], ticks["pen_down"] & ticks["cartesian"], surface,
-        fade_m=lift_m, force=ticks["force"]), step_s)
+        fade_m=None, force=ticks["force"]), step_s)
     self._depth, self._depth_rate = depth.tolist(), rate.tolist()
     self._surface, self._step_s = surface, step_s
 
@@ -112,7 +135,8 @@ class Brush(Ballpoint):
     normal = self._surface.normal_at(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
                                tip_pos=sample.tip_pos - self._depth[tick] * normal,
-                               tip_vel=sample.tip_vel - self._depth_rate[tick] * normal)
+                               tip_vel=sample.tip_vel - self._depth_rate[tick] * normal,
+                               joint_acc=sample.joint_acc)
 
   def touch(self, distance_m):
     if distance_m > ink_lib.CONTACT_M:
@@ -151,6 +175,18 @@ class SprungNib(Ballpoint):
   def __init__(self, pen, setpoint_n):
     super().__init__(pen)
     self.setpoint_n = setpoint_n
+
+  def timing_for(self, timing, lift_m):
+    """The look-ahead timing, landing each descent gently: its last `_LANDING_M` plus the
+    spring's share at most `_LANDING_MPS` (touching the paper at the hops' full pace, 0.3 m/s,
+    the nib's damper and the contact jolted the wrist to 33 rad/s^2); and with the joints'
+    acceleration lowered by the share's stretch of the hops (`command`)."""
+    if not isinstance(timing, lookahead.BlendedTiming):
+      return timing
+    share = self.setpoint_n / pen_lib.NIB_STIFFNESS_NPM
+    return dataclasses.replace(
+        timing, landing_speed_mps=_LANDING_MPS, landing_height_m=share + _LANDING_M,
+        joint_accel_radps2=timing.joint_accel_radps2 / (1.0 + share / lift_m))
 
   def prepare(self, plan, surface, pen_axis, lift_m, step_s):
     del lift_m
@@ -209,7 +245,7 @@ class SprungNib(Ballpoint):
     axis = self._pen_axis(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
                                tip_pos=sample.tip_pos + offset * axis,
-                               tip_vel=sample.tip_vel)
+                               tip_vel=sample.tip_vel, joint_acc=sample.joint_acc)
 
   def touch(self, distance_m):
     """Ink where the normal force on the nib exceeds `force.TOUCH_FORCE_N`.

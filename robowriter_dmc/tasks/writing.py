@@ -92,7 +92,8 @@ class WritingTask(composer.Task):
     self._settings = settings
     self._axis_mode = "normal" if settings.pen == "brush" else settings.pen
     self._external = settings.controller == "external"
-    self._timing = plan_lib.make_timing(settings.timing, **settings.timing_params)
+    self._timing = tool.timing_for(
+        plan_lib.make_timing(settings.timing, **settings.timing_params), LIFT_M)
     self._area, self._surface, self._text = area, surface, text
     self._drawing, self._file_order_plan = drawing, None
     self._layout = drawing.layout if drawing is not None else layout_lib.layout_text(

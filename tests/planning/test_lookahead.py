@@ -86,17 +86,51 @@ def test_the_smoothed_law_keeps_under_the_joints_cap(pen_down):
   # A 2 mm stretch where the arm's joints allow only 3 cm/s, in a line the pen may otherwise
   # take at full speed: the smoothing, which averages the speed over 40 ms, alone would carry
   # the pen into it faster.
-  def joint_caps(points):
+  def joint_rates(points):  # one joint, 1 rad/m along the line, and 1/0.03 of it in the stretch
     along = geometry.cumulative_length(points)
-    return np.where(np.abs(along - 0.1) < 0.001, 0.03, 1.0)
+    rates = np.zeros((len(points), 6))
+    rates[:, 0] = np.where(np.abs(along - 0.2) < 0.001, 1.0 / 0.03, 1.0)
+    return rates
 
-  timing = lookahead.BlendedTiming(joint_speed_caps=joint_caps)
-  ((path, law),) = timing.moves([_line(0.2)], pen_down=pen_down, step_m=_STEP)
-  cap_here = np.interp(law.s, geometry.cumulative_length(path), joint_caps(path))
+  timing = lookahead.BlendedTiming(joint_rates=joint_rates, joint_speed_radps=1.0,
+                                   travel_joint_speed_radps=1.0, joint_accel_radps2=1e9)
+  ((path, law),) = timing.moves([_line(0.4)], pen_down=pen_down, step_m=_STEP)
+  joint_caps = 1.0 / np.abs(joint_rates(path)[:, 0])
+  cap_here = np.interp(law.s, geometry.cumulative_length(path), joint_caps)
   assert np.all(law.speed <= 1.01 * cap_here)
   # Only near the stretch: elsewhere the pen still reaches its own speed limit.
   assert law.speed.max() == pytest.approx(timing.pen_speed_mps if pen_down else
                                           timing.travel_speed_mps, rel=0.01)
+
+
+@pytest.mark.parametrize("pen_down", [True, False])
+def test_the_joints_acceleration_binds_the_profile(pen_down):
+  # Along a straight line one joint turns 4 rad per metre and another bends with the path, at
+  # 30 rad per metre squared: at 5 rad/s^2 the first lets the pen accelerate at 1.25 m/s^2 (the
+  # pen's own limit is 3) and the second caps its speed where it bends fastest.
+  def joint_rates(points):
+    along = geometry.cumulative_length(points)
+    rates = np.zeros((len(points), 6))
+    rates[:, 0] = 4.0
+    rates[:, 1] = 30.0 * (along - along[-1] / 2)
+    return rates
+
+  timing = lookahead.BlendedTiming(joint_rates=joint_rates, joint_accel_radps2=5.0)
+  ((path, law),) = timing.moves([_line(0.1)], pen_down=pen_down, step_m=_STEP)
+  planned = law.joint_accel
+  assert planned.shape == (len(law.s), 6)
+  assert np.abs(planned).max() <= 5.0 * 1.02
+  # What the joints do, from the law and the rates: r d2s/dt2 + r' v^2.
+  along = np.gradient(law.speed, law.clock_s)
+  arc = geometry.cumulative_length(path)
+  joint0 = 4.0 * along
+  joint1 = 30.0 * (np.interp(law.s, arc, arc) - arc[-1] / 2) * along + 30.0 * law.speed**2
+  assert np.abs(joint0).max() <= 5.0 * 1.02 and np.abs(joint1).max() <= 5.0 * 1.02
+  # Within a tenth of the bang-bang time at 1.25 m/s^2 (the rest is the smoothing and the cap).
+  assert law.duration_s < 1.1 * 2 * np.sqrt(0.1 / 1.25) + 4 * timing.smoothing_s
+  # Without the arm's rates the same line takes the pen's own limits.
+  ((_, free),) = lookahead.BlendedTiming().moves([_line(0.1)], pen_down=pen_down, step_m=_STEP)
+  assert free.joint_accel is None and free.duration_s < law.duration_s
 
 
 def test_a_smooth_stroke_keeps_moving_through_its_segment_joins():

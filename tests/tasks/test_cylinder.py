@@ -100,11 +100,14 @@ def test_round_bowls_on_the_mug_with_the_pen_along_the_normal_keep_the_joints_in
   # Text's bounds, as on the bottle with this pen.
   assert figures.pen_down_line_error_rms_mm < 0.3 and figures.pen_down_line_error_max_mm < 1.0
   assert figures.pen_down_surface_error_max_mm < 0.5 and figures.ink_coverage >= 0.99
-  # Along the strokes and the hops between them (not the approach and the return, planned in
-  # joint space at 0.9 pi) the joints keep near the planned 0.75 pi: the tracking adds a little.
+  # Along the strokes the joints keep near the planned 0.75 pi, and along the hops between them
+  # near the planned 0.9 pi (as the approach and the return do): the tracking adds a little.
   record = env.task.tip_record()
-  writing = (record["move"] > 0) & (record["move"] < len(env.task.plan.moves) - 1)
-  assert np.abs(record["joint_vel"][writing]).max() < 1.1 * episode.JOINT_SPEED_LIMIT_RADPS
+  moves = env.task.plan.moves
+  down = np.array([getattr(m, "pen_down", False) for m in moves])[record["move"].astype(int)]
+  hopping = ~down & (record["move"] > 0) & (record["move"] < len(moves) - 1)
+  assert np.abs(record["joint_vel"][down]).max() < 1.1 * episode.JOINT_SPEED_LIMIT_RADPS
+  assert np.abs(record["joint_vel"][hopping]).max() < 1.02 * episode.JOINT_MOVE_SPEED_RADPS
 
 
 def test_the_builtin_policy_writes_what_the_builtin_mode_writes():

@@ -78,7 +78,7 @@ def test_zero_joint_velocities_hold_the_arm_still_and_write_nothing():
     rewards.append(timestep.reward)
     steps += 1
   # Still at the start pose when the plan is over: the episode ends there, with no ink.
-  assert abs(steps - env.task.plan.duration_s / 0.002) <= 1
+  assert abs(steps - env.task.plan.duration_s / 0.002) <= 1 + 1e-6  # (the plan's sum of floats)
   assert np.abs(timestep.observation["joint_vel"]).max() < 1e-3
   assert not env.task.ink_polylines() and np.mean(rewards) < 0.2
 

@@ -23,7 +23,7 @@ _CASES = {
 }
 _TIME_LIMIT_S = 300.0
 # The largest joint acceleration anywhere in an episode, rad/s^2, measured from the simulation.
-JOINT_ACCEL_LIMIT_RADPS2 = 40.0
+JOINT_ACCEL_LIMIT_RADPS2 = ur5e.JOINT_ACCEL_LIMIT_RADPS2
 
 
 def joint_accel_max(record):
@@ -149,7 +149,8 @@ def test_the_fixed_content_is_written_inside_the_brief_time():
   assert minjerk_s < 180.0  # the brief's limit, with the brief's timing
   blended, _, _ = _finished("plane_name")
   blended_s = blended.task.tip_record()["time"][-1]
-  assert blended_s <= 40.0 and blended_s <= 0.35 * minjerk_s  # look-ahead: the issue's targets
+  # Look-ahead: the issues' targets (issue 21's 30 s is not met: docs/motion.md says why).
+  assert blended_s <= 35.0 and blended_s <= 0.35 * minjerk_s
 
 
 def test_concave_and_convex_spheres_bend_opposite_ways():
