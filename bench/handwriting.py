@@ -223,7 +223,7 @@ def _speeds_on_grid(task):
   metres) over their recorded times; the smoothed one is the same pace
   through the replay's two moving averages at K = 1 (`recorded_timing.replayed`).
   """
-  smoothing_s = plan_lib.make_timing("recorded", **task.settings.timing_params).smoothing_s
+  smoothing_s = plan_lib.make_timing("recorded", **task.settings.timing_params).replay_smoothing_s
   record = task.tip_record()
   profiles = []
   for stroke, (start, stop) in zip(task.layout.strokes, _stroke_runs(task, record)):

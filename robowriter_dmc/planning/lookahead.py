@@ -441,7 +441,7 @@ class BlendedTiming:
         c, d, x_max = joint_accel_limits(rates, arc, limit)
         joint, caps = (c, d), np.minimum(caps, np.sqrt(x_max))
       law = time_law(arc, forward_backward(arc, caps, accel, bend, joint), self.smoothing_s)
-    return dataclasses.replace(law, joint_accel=_planned_joint_accel(law, arc, rates, True))
+    return dataclasses.replace(law, joint_accel=planned_joint_accel(law, arc, rates, True))
 
 
 def _kept_height(smoothed, path, surface):
@@ -477,9 +477,10 @@ def _split_at_corners(path, sharp_rad):
           for k, piece in enumerate(stretches)]
 
 
-def _planned_joint_accel(law, arc, rates, over_the_tick=False):
+def planned_joint_accel(law, arc, rates, over_the_tick=False):
   """(T, n) the joints' acceleration along a law, rad/s^2: r d2s/dt2 + r' v^2
-  (`joint_accel_limits`), r and r' interpolated at each tick's arc length.
+  (`joint_accel_limits`), r and r' (`rates`, (N, n) rad/m at the path's vertices, whose arc
+  length is `arc`) interpolated at each tick's arc length.
 
   d2s/dt2 is the speed's slope at each tick (central), or with `over_the_tick`
   over the tick that starts there (what the controller feeds forward; 0 on the
@@ -500,7 +501,7 @@ def _joint_accel_excess(law, arc, rates, limit_radps2):
   """By how much a law's joint accelerations exceed the limit anywhere, or None if nowhere."""
   if len(law.s) < 3:
     return None
-  over = float(np.abs(_planned_joint_accel(law, arc, rates)).max()) / limit_radps2
+  over = float(np.abs(planned_joint_accel(law, arc, rates)).max()) / limit_radps2
   return over if over > 1.0 + _JOINT_CAP_TOLERANCE else None
 
 

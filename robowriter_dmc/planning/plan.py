@@ -25,7 +25,7 @@ TIMINGS = {"blended": lookahead.BlendedTiming, "minjerk": timing_lib.MinJerkTimi
            "recorded": recorded_timing.RecordedTiming}
 # The timing policies' fields that are not task options.
 _NOT_OPTIONS = ("joint_rates", "joint_speed_radps", "travel_joint_speed_radps",
-                "joint_accel_radps2", "time_scale")
+                "joint_accel_radps2", "landing_speed_mps", "landing_height_m", "time_scale")
 
 
 def make_timing(name, **params):

@@ -10,13 +10,14 @@ look-ahead timing writes under:
 - the pen speed, `pen_speed_mps`, and the arm's joint-speed cap along the
   path (`joint_rates`, as the look-ahead has it);
 - the pen acceleration along and across the path together,
-  sqrt(a_t^2 + (v^2 kappa)^2) <= `pen_accel_mps2`.
+  sqrt(a_t^2 + (v^2 kappa)^2) <= `pen_accel_mps2`;
+- the joints' acceleration, `joint_accel_radps2` (`lookahead.planned_joint_accel`).
 
 Stretching time by K divides every speed by K and every acceleration by
 K^2, so the rhythm is kept: where the writer sped up and where they slowed
 stays where it was, only slower. Between vertices the pen moves at the
 mean speed; the velocity is then smoothed by the look-ahead's two moving
-averages (`smoothing_s`, stretched by K with the rest), which brings each
+averages (`replay_smoothing_s`, stretched by K with the rest), which brings each
 stroke to rest at its ends and bounds the acceleration of a tablet's
 jagged samples. Strokes without times, and every pen-up hop, are timed by
 the look-ahead profile, whose parameters this timing has.
@@ -116,9 +117,15 @@ class RecordedTiming(lookahead.BlendedTiming):
 
   Attributes (besides `lookahead.BlendedTiming`'s, whose pen speed and
   acceleration are the limits a replay keeps):
+    replay_smoothing_s: each of the two moving averages on a replayed
+      stroke's velocity at the recorded pace, 20 ms, not the look-ahead's
+      15 (which the strokes without times and the hops keep): they are what
+      smooth a tablet's jagged samples, and with less of them a replay needs
+      a larger K (3.98 against 3.80 for the "Li Ang" sample).
     time_scale: K for every recorded stroke; None (the default) lets each
       law carry its own needed K, which `uniformly` then makes one.
   """
+  replay_smoothing_s: float = 0.02
   time_scale: Optional[float] = None
 
   def moves(self, pieces, pen_down, step_m, surface=None, stroke=None):
@@ -134,12 +141,18 @@ class RecordedTiming(lookahead.BlendedTiming):
     vertex_arc = np.concatenate([[0.0], np.cumsum([geometry.polyline_length(p)
                                                    for p in pieces])])
     caps = np.full(len(path), self.pen_speed_mps)
-    joint_caps, _ = self.joint_speed_caps(path)
+    joint_caps, rates = self.joint_speed_caps(path)
     if joint_caps is not None:
       caps = np.minimum(caps, joint_caps)
-    at_pace = replayed(vertex_arc, stroke.time_s, self.smoothing_s)
+    at_pace = replayed(vertex_arc, stroke.time_s, self.replay_smoothing_s)
     needed = needed_scale(at_pace, path, caps, self.pen_accel_mps2, self.curvature_window_m)
-    law = replay_law(vertex_arc, np.asarray(stroke.time_s, dtype=float), self.smoothing_s,
+    if rates is not None:
+      # The joints' acceleration too, which K divides by K^2 (at the writer's pace the
+      # "Li Ang" sample's strokes asked up to 50 rad/s^2 of the elbow at the K the pen's needed).
+      peak = float(np.abs(lookahead.planned_joint_accel(
+          at_pace, geometry.cumulative_length(path), rates)).max())
+      needed = max(needed, float(np.sqrt(peak / self.joint_accel_radps2)))
+    law = replay_law(vertex_arc, np.asarray(stroke.time_s, dtype=float), self.replay_smoothing_s,
                      needed if self.time_scale is None else self.time_scale, needed)
     return [(path, law)]
 

@@ -87,7 +87,8 @@ def test_uniformly_slows_every_replayed_stroke_by_the_largest_factor():
   assert [law.time_scale for law in laws] == [scale, scale]
   assert laws[0].speed.max() <= 0.3 * 1.01
   # Its 0.5 s, and the two moving averages, all stretched.
-  assert laws[1].duration_s == pytest.approx((0.5 + 2 * timing.smoothing_s) * scale, abs=0.01)
+  assert laws[1].duration_s == pytest.approx((0.5 + 2 * timing.replay_smoothing_s) * scale,
+                                             abs=0.01)
   # Pen-up moves, and a plan without a replay, pass unchanged.
   assert all(a is b for a, b in zip(moves, slowed) if not a.pen_down)
   assert recorded_timing.uniformly(moves[:1]) == (moves[:1], None)
