@@ -1,8 +1,9 @@
 """The joint curves of a run: angles, speeds and accelerations against time, with the limits.
 
 The course brief's Figure 12, readable: one row each for the angles, the
-speeds (the UR5e's pi rad/s limit drawn) and the accelerations, the six
-joints in the same colours, the pen-down spans shaded.
+speeds (the UR5e's pi rad/s limit drawn) and the accelerations (the 25 rad/s^2
+every plan keeps to drawn), the six joints in the same colours, the pen-down
+spans shaded.
 """
 
 import os
@@ -34,8 +35,12 @@ def plot(task, path, title=None):
     ax.grid(alpha=0.3)
   for sign in (1, -1):
     axes[1].axhline(sign * ur5e.JOINT_SPEED_LIMIT_RADPS, color="C3", ls="--", lw=1)
+    axes[2].axhline(sign * ur5e.JOINT_ACCEL_LIMIT_RADPS2, color="C3", ls="--", lw=1)
   axes[1].text(t[0] if len(t) else 0, ur5e.JOINT_SPEED_LIMIT_RADPS, " UR5e limit, pi rad/s",
                color="C3", va="bottom", fontsize=8)
+  axes[2].text(t[0] if len(t) else 0, ur5e.JOINT_ACCEL_LIMIT_RADPS2,
+               f" limit, {ur5e.JOINT_ACCEL_LIMIT_RADPS2:g} rad/s$^2$", color="C3",
+               va="bottom", fontsize=8)
   axes[0].legend(ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.25))
   axes[-1].set_xlabel("time (s); shaded: pen down")
   figure.suptitle(title or "joint angles, speeds and accelerations", y=0.995)
