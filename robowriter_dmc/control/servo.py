@@ -43,6 +43,8 @@ class BuiltinController:
     self._pen_axis = pen_axis
     self._step_and_lead_s = step_and_lead_s
     self._stiffness = stiffness
+    self._fed_gain = stiffness * step_and_lead_s  # a torque fed forward, as a joint velocity
+    self._accel = self._product = None  # scratch for `_torque`, (nv,)
 
   def joint_velocity(self, model, data, sample):
     """(6,) joint velocities, rad/s, toward the plan's `sample` now.
@@ -62,14 +64,10 @@ class BuiltinController:
       # moves the joint by its velocity at the step's end, and with dq* alone the
       # servo lagged (kv/kp) qdd* dt / 2, 1.5 mrad where the approach handed over
       # to the descent, which the IK then closed within a step (docs/ik.md).
-      torque = np.zeros(model.nv)
-      accel = np.zeros(model.nv)
-      accel[kin.dof_index] = sample.joint_acc
-      mujoco.mj_mulM(model, data, torque, accel)
-      torque += data.qfrc_bias - data.qfrc_gravcomp  # c: the bias less the compensated gravity
+      torque = self._torque(model, data, sample.joint_acc)
       lead_s = self._step_and_lead_s - self._step_s
       velocity = sample.joint_vel + (0.5 * self._step_s) * sample.joint_acc
-      ctrl = sample.joint_pos + lead_s * velocity + torque[kin.dof_index] / self._stiffness
+      ctrl = sample.joint_pos + lead_s * velocity + torque / self._stiffness
       return (ctrl - q) / self._step_and_lead_s  # the velocity `servo_targets` turns into ctrl
     tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
     velocity = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
@@ -79,10 +77,17 @@ class BuiltinController:
     # The joints' planned acceleration fed forward too, M qdd* / kp on the servo's target:
     # the IK's velocity alone leaves the servo to find the torque from a lag, and it overshot
     # the plan's 25 rad/s^2 by half where a hop's acceleration turned.
-    torque = np.zeros(model.nv)
-    accel = np.zeros(model.nv)
-    accel[kin.dof_index] = sample.joint_acc
-    mujoco.mj_mulM(model, data, torque, accel)
-    torque += data.qfrc_bias - data.qfrc_gravcomp
     return (velocity + (0.5 * self._step_s) * sample.joint_acc
-            + torque[kin.dof_index] / (self._stiffness * self._step_and_lead_s))
+            + self._torque(model, data, sample.joint_acc) / self._fed_gain)
+
+  def _torque(self, model, data, joint_acc):
+    """(6,) M qdd* + c(q, dq) on the arm's joints, N m: c is the bias less the compensated gravity.
+
+    Into arrays kept from step to step: allocating them cost as much as the product.
+    """
+    if self._accel is None or len(self._accel) != model.nv:
+      self._accel, self._product = np.zeros(model.nv), np.zeros(model.nv)
+    index = self._kinematics.dof_index
+    self._accel[index] = joint_acc
+    mujoco.mj_mulM(model, data, self._product, self._accel)
+    return self._product[index] + (data.qfrc_bias[index] - data.qfrc_gravcomp[index])

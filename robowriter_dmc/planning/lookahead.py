@@ -4,15 +4,20 @@ The profile is planned on the path's vertices (docs/timing.md derives it):
 
 1. a speed cap at every vertex: the pen-speed limit, the curvature limit
    v^2 kappa <= a, the junction-deviation corner speed
-   v^2 = a delta sin(theta/2) / (1 - sin(theta/2)) (GRBL's), and an optional
-   caller's cap (the arm's joint-speed limit through its Jacobian);
-2. a forward and a backward pass, v_i^2 <= v_{i-1}^2 + 2 a ds, from rest to rest;
+   v^2 = a delta sin(theta/2) / (1 - sin(theta/2)) (GRBL's), and, given the
+   arm's joint rates along the path (dq/ds), the joints' speed limit and the
+   speed beyond which no acceleration keeps every joint's within its limit;
+2. a forward and a backward pass, v_i^2 <= v_{i-1}^2 + 2 a ds, from rest to
+   rest, the tangential acceleration also kept within what the joints'
+   acceleration limit allows at that speed (`joint_accel_limits`);
 3. the time law on a uniform clock, its velocity smoothed by two moving
    averages of `smoothing_s` each: the acceleration becomes continuous and the
    jerk bounded by 2 a / smoothing_s. Filtering in time only retimes the
    motion: the path stays exactly the same, the ends stay at rest, and the
-   length is kept. Where the smoothing lifts the speed over the arm's cap,
-   the caps there are lowered and the profile planned again.
+   length is kept. Where the smoothing lifts the speed over the arm's cap, or
+   its joints' acceleration over the limit, the profile is planned again
+   under lowered caps or a lowered limit. The law carries the joints'
+   planned acceleration, which the controller feeds forward.
 """
 
 import dataclasses
