@@ -13,6 +13,7 @@ that names the option, the value it got and what it accepts. A flag takes a
 or `float` (not a `bool`, not a string), finite and in its range.
 """
 
+import argparse
 import dataclasses
 import math
 import os
@@ -140,8 +141,8 @@ class Option:
 
   def arguments(self, text):
     """The `robowriter run` arguments that pass a roster cell `text` (already checked)."""
-    if self.kind == FLAG:
-      return [self.flag] if self.from_text(text) else []
+    if self.kind == FLAG:  # "no" is said, not left out: a cylinder is convex by default
+      return [self.flag if self.from_text(text) else "--no-" + self.flag[2:]]
     return [self.flag, text]
 
   def takes(self, task_tags):
@@ -210,7 +211,7 @@ OPTIONS = (
            min(low for low, _ in RADIUS_RANGES_M.values()),
            max(high for _, high in RADIUS_RANGES_M.values()), unit="m", field="radius_m"),
     Option("convex", FLAG, "write on the outside (a ball, a bottle) or the inside (a bowl, a "
-           "tube) (default: a sphere's inside, a cylinder's outside)"),
+           "trough: --no-convex) (default: a sphere's inside, a cylinder's outside)"),
     Option("axis", CHOICE, "the cylinder's axis: lying along 'x' (across the desk) or 'y', "
            "or standing, 'z' (a mug, written on its side from the arm) "
            f"(default {SURFACE_DEFAULTS[CYLINDER]['axis']!r})", choices=("x", "y", "z")),
@@ -534,7 +535,10 @@ def add_arguments(parser):
       notes.append(f"the {'/'.join(option.tasks)} tasks")
     help_ = option.help + (f" ({'; '.join(notes)})" if notes else "")
     if option.kind == FLAG:
-      parser.add_argument(option.flag, action="store_true", default=None, help=help_)
+      # --convex and --no-convex: a flag whose default is True somewhere (a cylinder's
+      # outside) must be able to say False.
+      parser.add_argument(option.flag, action=argparse.BooleanOptionalAction, default=None,
+                          help=help_)
     elif option.kind == NUMBER:
       parser.add_argument(option.flag, type=float, help=help_)
     else:

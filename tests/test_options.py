@@ -111,6 +111,17 @@ def test_every_option_is_a_roster_column_and_a_cell_runs_as_its_flag(tmp_path):
       for o, c in zip(columns, cells)}
 
 
+def test_a_flag_says_false_too_on_the_command_line_and_in_a_roster(tmp_path):
+  # A cylinder is written outside by default: its inside takes --no-convex, and a roster's
+  # "no" must reach the task as False, not be left to that default.
+  assert _parsed(["--no-convex"]) == {"convex": False}
+  assert _parsed(["--convex"]) == {"convex": True}
+  path = tmp_path / "class.csv"
+  path.write_text("id,task,surface,convex,wrap\nana,plane_text,cylinder,no,yes\n")
+  (row,) = roster.read(str(path))
+  assert _parsed(row.run_arguments()) == {"surface": "cylinder", "convex": False, "wrap": True}
+
+
 def test_a_bad_cell_makes_its_row_bad_in_the_options_words(tmp_path):
   path = tmp_path / "class.csv"
   path.write_text("id,task,pen_speed,wrap,surface_offset\n"
