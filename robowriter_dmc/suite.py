@@ -168,10 +168,11 @@ def _sphere_cap(settings):
 def _bottle(settings):
   """The cylinder lying on the desk at the writing area's centre (or a mug standing beyond it),
   and its label's area; its inside (convex=False), a trough lying there."""
-  if settings.contact and settings.axis == "z":
-    raise ValueError("contact=True on a standing mug (axis='z') is not built yet: the sprung "
-                     "nib held level does not hold its force there; contact works on a bottle "
-                     "lying down (axis 'x' or 'y'), or the mug is written kinematically")
+  if settings.contact and settings.axis == "z" and settings.pen == "normal":
+    raise ValueError("contact=True with pen='normal' on a standing mug (axis='z') is not built "
+                     "yet: the nib drags 1.8 mm on the hops (pen_lifted_on_travel); the level "
+                     "pen (pen='vertical') holds its force there, or the mug is written "
+                     "kinematically")
   entity = bottle if settings.convex else trough
   surface = entity.resting_on(_WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
                               radius_m=settings.radius_m, axis=settings.axis,

@@ -15,8 +15,24 @@ surface faster, at v_seek (a guarded move; after 10 ms free, so a bounce
 does not count), on through the touch until the nib's spring holds 0.8 F*
 (its force, not the contact's, which spikes at a landing), and the
 admittance takes over. e is kept between strokes (the surface's error
-stays), and held while the pen is up and free. Derivation and figures:
-docs/contact.md.
+stays), and held while the pen is up and free.
+
+Where the pen meets the surface at an angle theta to its normal (a vertical
+pen on a bottle's flank, a level one round a mug), F is the normal force, but
+the holder presses along the pen: the spring carries F cos(theta), and a move
+of the holder changes F by 1 / cos(theta) of what it would along the normal.
+So the spring's share and the admittance both work on the force along the
+pen, F cos(theta), with its setpoint F* cos(theta); and the error is taken
+over the last two steps, F2 = (F_now + F_before) / 2, since the loop cannot
+act at the control step's own rate:
+
+    d = F* cos(theta) / k + e,    de/dt = cos(theta) clip(F* - F2, -F*, F*) / b.
+
+That holds F* on the normal with the loop's gain that of a pen along it, and
+e where the surface really is along the pen (0 where it is as planned, at any
+angle). Without them the level pen at 45 degrees on a mug chattered at the
+control step's 250 Hz, the force 0 and 3 N on alternate steps, the correction
+following it by F*/b a step. Derivation and figures: docs/contact.md.
 """
 
 import dataclasses
@@ -58,23 +74,28 @@ class NormalForceController:
 
   def __post_init__(self):
     self._free_steps = 0
+    self._last_n = None  # the force the step before, N
     self._seek = _NOT_SEEKING
 
   def reset(self):
     self.correction_m = 0.0
     self.__post_init__()
 
-  def depth(self, force_n, pen_down, spring_n=None):
+  def depth(self, force_n, pen_down, spring_n=None, along=1.0):
     """The depth to press the holder past the planned surface point now, m.
 
     Args:
       force_n: the contact's normal force on the nib, N.
       pen_down: whether the plan is writing.
       spring_n: the nib spring's force now (k times its travel), N: a seek
-        presses on until it holds 0.8 of the setpoint. None: a seek ends at
-        the touch.
+        presses on until it holds 0.8 of the setpoint's share along the pen.
+        None: a seek ends at the touch.
+      along: cos(theta), the pen's axis (the way the holder presses) against
+        the surface's inward normal: the share of the normal force the spring
+        carries along the pen, in (0, 1]; 1 for a pen along the normal.
     """
     rate = 0.0
+    held = self.setpoint_n * along  # the setpoint's share along the pen
     touching = force_n > TOUCH_FORCE_N
     self._free_steps = 0 if touching else self._free_steps + 1
     if not pen_down:
@@ -83,20 +104,23 @@ class NormalForceController:
       self._seek = _SEEKING
     elif touching and self._seek == _SEEKING:
       self._seek = _PRESSING_ON  # found: the spring's share is still to press
-    if self._seek == _PRESSING_ON and (spring_n is None or
-                                       spring_n >= _SEEK_UNTIL * self.setpoint_n):
+    if self._seek == _PRESSING_ON and (spring_n is None or spring_n >= _SEEK_UNTIL * held):
       self._seek = _NOT_SEEKING
     if self._seek == _SEEKING:
       rate = self.seek_mps  # the surface is farther than planned
     elif self._seek == _PRESSING_ON:
       # Slowing over the second half, to a fifth: stopped at once, the nib bounced off.
-      remaining = 1.0 - spring_n / (_SEEK_UNTIL * self.setpoint_n)
+      remaining = 1.0 - spring_n / (_SEEK_UNTIL * held)
       rate = self.seek_mps * min(1.0, max(2.0 * remaining, 0.2))
     elif touching or (pen_down and self._free_steps <= _SEEK_AFTER_STEPS):
+      # Over the last two steps: the loop cannot act at the step's own rate, and a contact
+      # that alternates at it (as the nib's did on a mug's flank) drives no correction.
       # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
-      error = min(max(self.setpoint_n - force_n, -self.setpoint_n), self.setpoint_n)
-      rate = error / self.damping_nspm
+      mean = force_n if self._last_n is None else 0.5 * (force_n + self._last_n)
+      error = min(max(self.setpoint_n - mean, -self.setpoint_n), self.setpoint_n)
+      rate = along * error / self.damping_nspm
+    self._last_n = force_n
     if rate:
       bound = self.max_correction_m  # plain floats: this runs every step
       self.correction_m = min(max(self.correction_m + rate * self.step_s, -bound), bound)
-    return self.setpoint_n / self.stiffness_npm + self.correction_m
+    return held / self.stiffness_npm + self.correction_m

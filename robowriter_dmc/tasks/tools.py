@@ -29,6 +29,9 @@ _FADE_M = 0.01
 # ... and the spring's share of it is let go over this time when a stroke
 # ends (a smoothstep), so the nib leaves the paper before the hop turns sideways, s.
 _RELEASE_S = 0.02
+# The least share of the normal force taken along the pen: cos 60 degrees, the steepest a
+# surface is written at under a pen (`projection.MAX_STEEPNESS_DEG`).
+_MIN_ALONG = 0.5
 # The longest a stroke waits for the nib to touch (a seek of the largest
 # correction, 15 mm at 0.25 m/s, takes 60 ms), s.
 _HOLD_MAX_S = 0.1
@@ -197,9 +200,14 @@ class SprungNib(Ballpoint):
     del time_s
     if sample.tip_pos is None:
       return sample
+    axis = self._pen_axis(sample.tip_pos)
+    # The share of the normal force the spring carries along the pen (cos of the pen against
+    # the normal; 1 along it): the controller holds the force along the pen it presses with.
+    (nx, ny, nz), (ax, ay, az) = self._surface.normal_at(sample.tip_pos).tolist(), axis.tolist()
+    along = max(-(nx * ax + ny * ay + nz * az), _MIN_ALONG)  # plain floats: this runs every step
     # Held before a stroke, the force controller writes already: it seeks the surface.
     depth = self._force.depth(self.force_n, sample.pen_down or self._held_s > 0.0,
-                              spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m)
+                              spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m, along=along)
     correction = self._force.correction_m  # where the surface is; the rest is the spring's
     height = float(self._surface.signed_distance(sample.tip_pos))
     near = min(1.0, max(0.0, 1.0 - height / _FADE_M))
@@ -219,7 +227,6 @@ class SprungNib(Ballpoint):
     offset = below_lift * correction + near * pressing * (depth - correction)
     if offset == 0.0:
       return sample
-    axis = self._pen_axis(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
                                tip_pos=sample.tip_pos + offset * axis,
                                tip_vel=sample.tip_vel)

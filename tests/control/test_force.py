@@ -2,6 +2,7 @@
 
 from hypothesis import given
 from hypothesis import strategies as st
+import numpy as np
 import pytest
 
 from robowriter_dmc.control import force
@@ -34,6 +35,7 @@ def test_without_contact_it_seeks_the_surface_gently_then_fast():
     controller.depth(0.0, pen_down=True)
   assert controller.correction_m - before == pytest.approx(20 * _STEP_S * controller.seek_mps)
   controller.depth(1.0, pen_down=True)  # touching: the free count starts again
+  controller.depth(0.0, pen_down=True)  # (over this step and the touch, 0.5 N: half the pace)
   after_touch = controller.correction_m
   controller.depth(0.0, pen_down=True)
   assert controller.correction_m - after_touch == pytest.approx(gentle)
@@ -53,7 +55,8 @@ def test_pen_up_and_free_it_holds_what_it_learned():
   for _ in range(20):
     controller.depth(0.0, pen_down=False)
   assert controller.correction_m == learned
-  controller.depth(2.0, pen_down=False)  # touching on the way down: it adapts
+  for _ in range(2):  # touching on the way down: it adapts (from the second step, over two)
+    controller.depth(2.0, pen_down=False)
   assert controller.correction_m < learned
   controller.reset()
   assert controller.correction_m == 0.0
@@ -103,3 +106,34 @@ def test_once_pressed_on_it_does_not_seek_again_while_touching():
     before = controller.correction_m
     controller.depth(1.5, pen_down=True, spring_n=0.5)
     assert controller.correction_m < before
+
+
+@pytest.mark.parametrize("degrees", [0.0, 30.0, 48.0])
+def test_at_an_angle_to_the_normal_it_presses_along_the_pen_and_learns_no_surface_error(degrees):
+  # The holder presses along the pen, at an angle to the normal (a level pen round a mug): the
+  # nib's spring carries the normal force's share cos(angle) along the pen. A quasi-static
+  # nib on the planned surface, the unpressed nib's end at it: the spring's travel is the depth.
+  along = np.cos(np.radians(degrees))
+  controller, normal_n, spring_n = _controller(), 0.0, 0.0
+  for _ in range(300):
+    depth = controller.depth(normal_n, pen_down=True, spring_n=spring_n, along=along)
+    spring_n = 200.0 * max(0.0, depth)
+    normal_n = spring_n / along
+  assert normal_n == pytest.approx(1.0, abs=1e-6)
+  assert depth == pytest.approx(along / 200.0)  # the spring's share, along the pen ...
+  assert controller.correction_m == pytest.approx(0.0, abs=1e-7)  # ... the surface as planned
+
+
+def test_a_force_that_alternates_at_the_steps_rate_drives_no_correction():
+  # A contact that is there one step and not the next (the nib's on a mug's flank chattered
+  # so, 0 and 3 N): the admittance cannot act at the step's rate, and must not drive it on.
+  controller = _controller()
+  for _ in range(10):
+    controller.depth(1.0, pen_down=True)
+  corrections = []
+  for k in range(40):
+    controller.depth(0.0 if k % 2 == 0 else 2.0, pen_down=True)
+    corrections.append(controller.correction_m)
+  gentle = _STEP_S * 1.0 / controller.damping_nspm
+  assert corrections[0] == pytest.approx(0.5 * gentle)  # the first step over 1 N and 0 N
+  assert np.ptp(corrections[1:]) == 0.0

@@ -107,6 +107,23 @@ def test_round_bowls_on_the_mug_with_the_pen_along_the_normal_keep_the_joints_in
   assert np.abs(record["joint_vel"][writing]).max() < 1.1 * episode.JOINT_SPEED_LIMIT_RADPS
 
 
+def test_the_level_sprung_nib_holds_its_force_round_the_mug():
+  # Toward the label's sides the level pen meets the mug at up to 49 degrees to its normal: the
+  # nib's spring carries cos(49) of the normal force, and the contact's force alternated 0 and
+  # 3 N at the control step's rate on the comma's and the "!"'s dots there (0.66 N RMS error)
+  # while the force controller took the normal force as the pen's and acted at that rate.
+  env = robowriter_dmc.load("plane_text", task_kwargs=dict(
+      surface="cylinder", axis="z", contact=True, text="Hello World, UR5e!", wrap=True))
+  run = runner.run_episode(env)
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  assert run.terminated and run.fault is None
+  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
+  assert all(c.passed for c in grade), [c for c in grade if not c.passed]
+  assert figures.pen_down_pen_force_rms_error_n < 0.05  # 0.015 N
+  assert 0.8 < figures.pen_down_pen_force_min_n <= figures.pen_down_pen_force_max_n < 1.3
+  assert figures.pen_down_line_error_rms_mm < 0.3 and figures.ink_coverage >= 0.95
+
+
 def test_the_builtin_policy_writes_what_the_builtin_mode_writes():
   builtin, external = _written()[0], _written("external")[0]
   np.testing.assert_array_equal(external.task.tip_record()["tip"],
@@ -143,7 +160,7 @@ def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
     (dict(surface="cylinder", surface_offset=(0, 0, 0, 0.1)), "keeps its axis"),
     (dict(surface="cylinder", surface_offset=(0, 0, 0, 0, 0.01)), "radius"),
     (dict(surface="torus"), "surface"),
-    (dict(surface="cylinder", axis="z", contact=True), "standing mug"),
+    (dict(surface="cylinder", axis="z", contact=True, pen="normal"), "standing mug"),
     (dict(surface="cylinder", axis="z", length=0.2), "at most 0.12 m"),
     (dict(surface="cylinder", axis="z", text="Hello World, UR5e!"), "wrap=True"),
     (dict(surface="cylinder", position=(0.0, 0.35)), "three numbers"),
