@@ -29,11 +29,13 @@ the surface's inward normal where it inked (for the vertical pen, how steep
 the surface is under the ink). A case the task refuses to load is reported
 with its `ValueError`, not run. The real-time factor is over `plane_text`'s
 with the same text in the same mode (kinematic or contact), measured in the
-same run: each the best of `--rounds` episodes (the first gives the figures).
+same run: each the best of `--rounds` episodes, the reference's run right
+before each of the case's (the first episode gives the figures).
 The second table splits the line error by the slope under the tool.
 """
 
 import argparse
+import math
 import os
 import platform
 import tempfile
@@ -176,15 +178,26 @@ def _row(task_name, kwargs, pictures=None):
   return row, env
 
 
-def _time(rows_envs, rounds):
-  """Each row's best real-time factor over `rounds` episodes, its first run included."""
-  rows_envs = [(row, env) for row, env in rows_envs if env is not None]
-  for _ in range(rounds - 1):
-    for row, env in rows_envs:
-      run = runner.run_episode(env)
-      row["wall_time_s"] = min(row["wall_time_s"], run.wall_s)
-  for row, _ in rows_envs:
-    row["real_time_factor"] = row["simulated_time_s"] / row["wall_time_s"]
+def _time(rows_envs, references, rounds):
+  """Each row's real-time factor, and over plane_text's in its mode, each the best of `rounds`.
+
+  The reference's episode runs right before each of the row's: over a bench of minutes the
+  machine's load changes, and a ratio of runs far apart would measure that.
+  """
+  for row, env in rows_envs:
+    if env is None:
+      continue
+    reference_row, reference_env = references[row["timed_as"]]
+    best_row = best_reference = math.inf
+    for _ in range(rounds):
+      best_reference = min(best_reference, runner.run_episode(reference_env).wall_s)
+      best_row = min(best_row, runner.run_episode(env).wall_s)
+    row["real_time_factor"] = row["simulated_time_s"] / best_row
+    row["over_plane"] = row["real_time_factor"] / (
+        reference_row["simulated_time_s"] / best_reference)
+  for row, env in references.values():
+    row["real_time_factor"] = row["simulated_time_s"] / min(
+        runner.run_episode(env).wall_s for _ in range(rounds))
 
 
 def main():
@@ -212,11 +225,8 @@ def main():
     for mode, mode_kwargs, timed_as in _MODES:
       row, env = _row(task_name, dict(kwargs, **mode_kwargs), args.pictures)
       rows_envs.append((dict(row, case=case, mode=mode, task=task_name, timed_as=timed_as), env))
-  _time([*references.values(), *rows_envs], args.rounds)
+  _time(rows_envs, references, args.rounds)
   rows = [row for row, _ in rows_envs]
-  for row in (row for row, env in rows_envs if env is not None):
-    row["over_plane"] = row["real_time_factor"] / references[row["timed_as"]][0][
-        "real_time_factor"]
   print(f"machine: {platform.processor() or platform.machine()}, "
         f"python {platform.python_version()}\n")
   print(f'"{TEXT}"; plane_text\'s real-time factor in this run: '

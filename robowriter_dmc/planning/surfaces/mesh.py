@@ -32,6 +32,9 @@ MAX_MESH_FACES = 200_000
 _FORMATS = ("stl", "obj", "ply")
 # Faces meeting at more than this are a crease the normals do not smooth across.
 _CREASE_DEG = 40.0
+# Beyond this outside the mesh's bounding box the per-step distance is the box's, m: far
+# farther than the 1 cm a contact patch reaches (`contact_patch.HALF_M`) or the pen may go in.
+_FAR_M = 0.02
 
 
 def load_mesh(path):
@@ -263,12 +266,21 @@ class MeshSurface:
 
     The exact distance to the faces (trimesh's closest point), signed by the
     smoothed normal there. A float for one (3,) point, from the per-step field
-    (`field.py`: its bound there), exact outside the field.
+    (`field.py`: its bound there); outside the field, exact within
+    `_FAR_M` of the mesh's bounding box, and beyond it the distance to the box:
+    a lower bound, positive (nothing there is in the material), for the arm's
+    approach and return, which trimesh's query (4 ms) made 15 times slower
+    than the plane's.
     """
     points = np.asarray(points, dtype=float)
     if points.ndim == 1:
       distance = self.field.signed_distance(points)
-      return float(self.signed_distance(points[None])[0]) if distance is None else distance
+      if distance is not None:
+        return distance
+      low, high = self._box
+      gap = math.sqrt(sum(max(lo - p, 0.0, p - hi)**2
+                          for lo, p, hi in zip(low, points.tolist(), high)))
+      return gap if gap > _FAR_M else float(self.signed_distance(points[None])[0])
     closest, distance, faces = self._closest(points)
     side = np.sign(((points - closest) * self.smoothed_normals(faces, closest)).sum(axis=1))
     return side * distance
@@ -290,6 +302,11 @@ class MeshSurface:
   def steepness_rad(self, points):
     """(N,) angles, radians, between the smoothed normal at (N, 3) points and the approach."""
     return self.projection.steepness_rad(self.normal(points))
+
+  @functools.cached_property
+  def _box(self):
+    """The mesh's bounding box, as two (3,) lists of floats (the per-step case's)."""
+    return tuple(self.mesh.bounds.tolist())
 
   @functools.cached_property
   def footprint(self):

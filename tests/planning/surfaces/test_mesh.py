@@ -64,8 +64,14 @@ def test_the_per_step_field_agrees_with_trimeshs_exact_distance_within_its_bound
   for point, normal in zip(points[:20], bottle.normal(points[:20])):
     assert np.degrees(np.arccos(min(1.0, bottle.normal_at(point) @ normal))) < 0.5
   np.testing.assert_allclose(bottle.project_point(*uv[0]), on[0], atol=bound)
-  far = np.array([0.0, 0.6, 0.3])  # off the field (its footprint): the exact query answers
-  assert bottle.signed_distance(far) == bottle.signed_distance(far[None])[0]
+  # Off the field (its footprint), near the mesh, the exact query answers; far from it, the
+  # distance to its bounding box: positive, and no more than the exact distance.
+  near = np.array([0.0, bottle.mesh.bounds[0, 1] - 0.5 * mesh_lib._FAR_M, 0.06])  # beside it
+  assert bottle.signed_distance(near) == bottle.signed_distance(near[None])[0] > 0.0
+  far = np.array([0.0, 0.6, 0.3])
+  box_gap = math.hypot(0.6 - bottle.mesh.bounds[1, 1], 0.3 - bottle.mesh.bounds[1, 2])
+  assert bottle.signed_distance(far) == pytest.approx(box_gap, abs=1e-12)
+  assert 0.0 < bottle.signed_distance(far) <= bottle.signed_distance(far[None])[0]
 
 
 def test_smoothed_normals_keep_the_pen_axis_under_its_bound_where_face_normals_jump(bottle):
