@@ -38,13 +38,20 @@ def pen_axes(pen_mode, surface, points):
 
   "vertical" is along the surface's projection: straight down, but for a surface
   written along another direction (a standing mug's side, from the arm).
+
+  "normal" is into the surface: on a mesh (and a moved one) along the normal where the
+  point's ray meets it (`MeshSurface.normal_under`), elsewhere along the surface's `normal`
+  (the plane's, the sphere's and the cylinder's are exact and smooth off the surface, a pen-up
+  hop's 5 cm). The two agree on the surface; off a mesh the closest point's normal turns in
+  bursts, and its per-step form another way, so the arm's joint-speed caps, planned on the
+  one, did not hold for the controller following the other.
   """
   if pen_mode == "vertical":
     along = projection_lib.of(surface)
     return _PEN_DOWN_AXIS if along.is_down else along.d
   if np.ndim(points) == 1:  # the per-step case
-    return -surface.normal_at(points)
-  return -surface.normal(points)
+    return -getattr(surface, "normal_under_at", surface.normal_at)(points)
+  return -getattr(surface, "normal_under", surface.normal)(points)
 
 
 def rest_pose(surface):

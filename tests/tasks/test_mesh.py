@@ -48,7 +48,8 @@ def _episode(shape, controller, pen):
                                                     ("panel", "builtin", "normal"),
                                                     ("panel", "builtin", "contact"),
                                                     ("vase", "builtin", "vertical"),
-                                                    ("vase", "external", "vertical")])
+                                                    ("vase", "external", "vertical"),
+                                                    ("vase", "builtin", "normal")])
 def test_the_ink_follows_the_plan_on_the_mesh_and_every_check_passes(shape, controller, pen):
   env, run, figures = _written(shape, controller, pen)
   assert run.terminated and run.fault is None

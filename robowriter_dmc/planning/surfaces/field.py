@@ -131,6 +131,12 @@ class Field:
     found = self._foot(point)
     return None if found is None else np.array(found[1][3:])
 
+  def normal_under(self, point):
+    """(3,) the smoothed unit normal where one (3,) point's ray meets the surface, bilinear at
+    its layout point (no foot to find); None off the field."""
+    row = self._at(*self._layout(*point.tolist()))
+    return None if row is None else np.array(row[3:])
+
   def project_point(self, u_m, v_m):
     """(3,) the surface point on layout (u, v)'s ray, bilinear; None off the field."""
     row = self._at(u_m, v_m)

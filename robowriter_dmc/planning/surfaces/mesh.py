@@ -256,10 +256,34 @@ class MeshSurface:
   def normal(self, points):
     """(N, 3) smoothed unit normals at (N, 3) points on the surface, pointing to the pen's side.
 
-    Each is the normal at the point's closest point on the mesh.
+    Each is the normal at the point's closest point on the mesh (off the surface the pen's
+    axis follows `normal_under` instead).
     """
     closest, _, faces = self._closest(points)
     return self.smoothed_normals(faces, closest)
+
+  def normal_under(self, points):
+    """(N, 3) smoothed unit normals where the rays through (N, 3) points meet the mesh.
+
+    The pen's axis (`episode.pen_axes`): on the surface `normal`, and off it the normal under
+    the point along the projection, the same all along a lift (along the ray) and as smooth
+    across a hop as the surface under it. The closest point's normal is neither, off a faceted
+    mesh: 5 cm out (a hop's height) the closest point keeps to an edge or a vertex over the
+    wedge of space nearest it, then sweeps across a face (0, then 15 rad/m, along a hop over
+    the vase), and the field's foot, the per-step form of it, turns another way. Where a ray
+    meets no face turned to the pen, `normal`'s.
+    """
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    _, normals, faces = self.hits(self.projection.to_layout(points)[:, :2])
+    missed = faces < 0
+    if np.any(missed):
+      normals[missed] = self.normal(points[missed])
+    return normals
+
+  def normal_under_at(self, point):
+    """(3,) `normal_under` at one (3,) point, from the per-step field (exact off it)."""
+    normal = self.field.normal_under(point)
+    return self.normal_under(point[None])[0] if normal is None else normal
 
   def signed_distance(self, points):
     """(N,) metres from the mesh of (N, 3) points, positive on the pen's side.

@@ -65,6 +65,17 @@ class Shifted:
     """(3,) the unit normal at one (3,) point."""
     return self.surface.normal_at(np.asarray(point) - self._shift)
 
+  def normal_under(self, points):
+    """(N, 3) unit normals where the rays through (N, 3) points meet the moved surface (the
+    mesh's `normal_under`; `normal` for a surface without it)."""
+    under = getattr(self.surface, "normal_under", self.surface.normal)
+    return under(np.atleast_2d(points) - self._shift)
+
+  def normal_under_at(self, point):
+    """(3,) `normal_under` at one (3,) point."""
+    under = getattr(self.surface, "normal_under_at", self.surface.normal_at)
+    return under(np.asarray(point) - self._shift)
+
   def signed_distance(self, points):
     """Metres from the moved surface, positive on the pen's side: (N,), or a float for (3,)."""
     return self.surface.signed_distance(np.asarray(points, dtype=float) - self._shift)
