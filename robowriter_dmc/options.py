@@ -170,7 +170,8 @@ SURFACE_DEFAULTS = {
     SPHERE: dict(radius_m=1.3, convex=False),
     # A bottle lying across the desk; its label's length is the bottle's or the mug's
     # (`entities.bottle.label_length_m`).
-    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=None, position=None),
+    CYLINDER: dict(radius_m=0.04, convex=True, axis="x", length_m=None, position=None,
+                   project_along=None),
     # A mesh stands on the desk under the writing area's centre, written from above
     # (`entities.mesh_prop.resting_on`); `mesh` is required.
     MESH_SURFACE: dict(mesh=None, mesh_scale=1.0, mesh_yaw_rad=0.0, position=None,
@@ -228,8 +229,9 @@ OPTIONS = (
            "of the bottom of its bounding box (default: on the desk, its top 0.1 m, under the "
            "writing area's centre, or 15 cm beyond it when written level)"),
     Option("project_along", NUMBERS, "(x, y, z): the direction the text is projected along "
-           "onto the mesh, the way the pen approaches (default straight down, (0, 0, -1); "
-           "(0, 1, 0): level, away from the arm, onto a standing vase's side)"),
+           "onto a cylinder or a mesh, the way the pen approaches (default straight down, "
+           "(0, 0, -1), or a mug's level (0, 1, 0); (0, 1, 0): level, away from the arm, onto "
+           "a standing vase's side; across a cylinder's axis)"),
     # How.
     Option("controller", CHOICE, "'builtin': the built-in controller writes and the action "
            "offsets its joint targets; 'external': the action is the joint velocities",
@@ -302,11 +304,11 @@ class TaskSettings:
     radius_m, convex: the sphere's or the cylinder's (their defaults filled
       in); None on the plane.
     axis, length_m: the cylinder's; None on another surface.
-    position: where a cylinder or a mesh stands, an (x, y, z) tuple, or
-      None for its default place.
-    mesh, mesh_scale, mesh_yaw_rad, project_along: the mesh's (a path or a
-      `trimesh.Trimesh`; an (x, y, z) tuple or None); None on another
-      surface.
+    position, project_along: where a cylinder or a mesh stands and the
+      direction its text is projected along, (x, y, z) tuples, or None for
+      its defaults.
+    mesh, mesh_scale, mesh_yaw_rad: the mesh's (a path or a
+      `trimesh.Trimesh`); None on another surface.
     controller, timing, pen, font, height_m, width_m, wrap, damping: how it
       is written.
     timing_params: the timing policy's parameters that were given, by
@@ -405,13 +407,13 @@ def _check_surface(given, surface):
     checked.real(f"a {surface}'s radius", given["radius"], low, high, unit="m")
   if "position" in given:
     given["position"] = _three_numbers("position", given["position"])
+  if "project_along" in given:
+    given["project_along"] = _three_numbers("project_along", given["project_along"])
+    _check_project_along(given["project_along"])
   if surface == MESH_SURFACE:
     if "mesh" not in given:
       raise ValueError("surface='mesh' takes mesh=, an STL, OBJ or PLY file's path (or a "
                        "trimesh.Trimesh); e.g. robowriter_dmc.planning.surfaces.shapes.vase()")
-    if "project_along" in given:
-      given["project_along"] = _three_numbers("project_along", given["project_along"])
-      _check_project_along(given["project_along"])
   if given.get("locate") and surface != PLANE:
     raise ValueError(f"locate='camera' finds the desk's sheet: it takes surface='plane', "
                      f"not {surface!r}")

@@ -165,6 +165,11 @@ def _sphere_cap(settings):
                   offset_lib.SPHERE_JITTER, area)
 
 
+def _projection(settings):
+  """The `surfaces.Projection` along `project_along`, or None for the surface's own."""
+  return surfaces.Projection(settings.project_along) if settings.project_along else None
+
+
 def _bottle(settings):
   """The cylinder lying on the desk at the writing area's centre (or a mug standing beyond it),
   and its label's area; its inside (convex=False), a trough lying there."""
@@ -176,7 +181,8 @@ def _bottle(settings):
   entity = bottle if settings.convex else trough
   surface = entity.resting_on(_WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
                               radius_m=settings.radius_m, axis=settings.axis,
-                              length_m=settings.length_m, position=settings.position)
+                              length_m=settings.length_m, position=settings.position,
+                              projection=_projection(settings))
   area = entity.label_area(surface, settings.pen)
   prop = (bottle.Bottle if settings.convex else trough.Trough)(
       surface, bottle.label_bounds(area), _WRITE_HEIGHT_M, contact=settings.contact)
@@ -186,8 +192,7 @@ def _bottle(settings):
 def _mesh(settings):
   """The mesh standing on the desk under the writing area's centre (or beyond it, written
   level), and its label's area: the largest part of it the pen can write."""
-  projection = (surfaces.Projection(settings.project_along) if settings.project_along else
-                surfaces.DOWN)
+  projection = _projection(settings) or surfaces.DOWN
   surface = mesh_prop.resting_on(settings.mesh, _WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
                                  scale=settings.mesh_scale, yaw_rad=settings.mesh_yaw_rad,
                                  position=settings.position, projection=projection)

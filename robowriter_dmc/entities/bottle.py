@@ -65,7 +65,8 @@ def label_length_m(axis, length_m=None):
   return _MUG_LENGTH_M if axis == "z" else _BOTTLE_LENGTH_M
 
 
-def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None):
+def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None,
+               projection=None):
   """The `surfaces.Cylinder` of a bottle lying on the desk, or a mug standing on it.
 
   A bottle (axis "x" or "y") lies with its middle over `centre_xy` and is
@@ -81,6 +82,11 @@ def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None
     length_m: the label's length along the axis, m, or None (`label_length_m`).
     position: (x, y, z), m: where it stands instead, the middle of the bottom
       of its bounding box (under its axis, lying; its foot's centre, standing).
+    projection: the `surfaces.Projection` the text is projected along, or
+      None: straight down onto a bottle, level from the arm onto a mug.
+
+  Raises:
+    ValueError: for a projection along the axis (it never meets the side).
   """
   x, y = (float(c) for c in centre_xy)
   length_m = label_length_m(axis, length_m)
@@ -88,10 +94,12 @@ def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None
     foot = np.array((x, y + _MUG_BEYOND_M, desk_height_m) if position is None else position)
     return surfaces.Cylinder(
         centre=tuple(foot + (0.0, 0.0, _MUG_FOOT_M + length_m / 2)), axis="z",
-        radius_m=radius_m, convex=True, length_m=length_m, projection=_FROM_THE_ARM)
+        radius_m=radius_m, convex=True, length_m=length_m,
+        projection=projection or _FROM_THE_ARM)
   foot = np.array((x, y, desk_height_m) if position is None else position)
   return surfaces.Cylinder(centre=tuple(foot + (0.0, 0.0, radius_m)), axis=axis,
-                           radius_m=radius_m, convex=True, length_m=length_m)
+                           radius_m=radius_m, convex=True, length_m=length_m,
+                           projection=projection or surfaces.DOWN)
 
 
 def label_area(surface, pen_mode):
@@ -103,8 +111,8 @@ def label_area(surface, pen_mode):
   """
   steepest = (surfaces.MAX_STEEPNESS_DEG if pen_mode == "vertical" else
               min(surfaces.MAX_STEEPNESS_DEG, ur5e.MAX_PEN_TILT_DEG))
-  band = surface.writable_region(steepest)
-  if surface.axis != "z":  # written from above: within the desk's writing area
+  band = writable_band(surface, steepest)
+  if surface.projection.is_down:  # written from above: within the desk's writing area
     band = layout_lib.WritingArea().clip(band)
     if band is None:
       raise ValueError(f"the bottle lies outside {surface_prop.REACH_WORDS}")
@@ -113,6 +121,22 @@ def label_area(surface, pen_mode):
   base = 0.0 if surface.axis == "z" else layout_lib.WritingArea.min_base_distance_m
   return layout_lib.WritingArea(x_min_m=u_min, y_min_m=v_min, x_max_m=u_max, y_max_m=v_max,
                                 margin_m=_MARGIN_M, min_base_distance_m=base)
+
+
+def writable_band(surface, steepest_deg):
+  """(u_min, v_min, u_max, v_max), m: where the side faces the pen within `steepest_deg`.
+
+  Raises:
+    ValueError: for a projection that is not across the axis (the band would
+      not be a rectangle on the layout plane).
+  """
+  try:
+    return surface.writable_region(steepest_deg)
+  except ValueError:
+    across = {"x": "(0, 0.5, -1)", "y": "(0.5, 0, -1)", "z": "(0.3, 1, 0)"}[surface.axis]
+    raise ValueError(f"project_along={tuple(round(c, 3) for c in surface.projection.direction)} "
+                     f"must be across the cylinder's axis ({surface.axis}), at right angles "
+                     f"to it, e.g. {across}") from None
 
 
 def label_bounds(area):

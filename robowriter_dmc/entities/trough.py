@@ -55,7 +55,8 @@ _CLOSE_UP_FROM_M = (0.0, -0.12, 0.3)
 _CLOSE_UP_FOVY_DEG = 45
 
 
-def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None):
+def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None,
+               projection=None):
   """The `surfaces.Cylinder` (convex=False) of a trough lying on the desk along `axis`.
 
   Args:
@@ -66,6 +67,8 @@ def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None
     length_m: the label's length along the axis, m, or None (a bottle's, 20 cm).
     position: (x, y, z), m: where it stands instead, the middle of the bottom
       of its bounding box (under its axis).
+    projection: the `surfaces.Projection` the text is projected along, or
+      None: straight down.
 
   Raises:
     ValueError: for axis "z": the inside of a standing mug.
@@ -78,7 +81,8 @@ def resting_on(desk_height_m, centre_xy, radius_m, axis, length_m, position=None
   foot = np.array((x, y, desk_height_m) if position is None else position, dtype=float)
   return surfaces.Cylinder(centre=tuple(foot + (0.0, 0.0, radius_m + WALL_M)), axis=axis,
                            radius_m=radius_m, convex=False,
-                           length_m=bottle.label_length_m(axis, length_m))
+                           length_m=bottle.label_length_m(axis, length_m),
+                           projection=projection or surfaces.DOWN)
 
 
 def steepest_clear_deg(radius_m, max_deg=surfaces.MAX_STEEPNESS_DEG, step_deg=0.1):
@@ -112,7 +116,9 @@ def label_area(surface, pen_mode):
   """
   steepest = (steepest_clear_deg(surface.radius_m) if pen_mode == "vertical" else
               min(surfaces.MAX_STEEPNESS_DEG, ur5e.MAX_PEN_TILT_DEG))
-  band = layout_lib.WritingArea().clip(surface.writable_region(steepest))
+  band = bottle.writable_band(surface, steepest)
+  if surface.projection.is_down:  # within the desk's writing area, seen from above
+    band = layout_lib.WritingArea().clip(band)
   if band is None:
     raise ValueError(f"the trough lies outside {surface_prop.REACH_WORDS}")
   u_min, v_min, u_max, v_max = band

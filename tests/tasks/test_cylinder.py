@@ -164,11 +164,37 @@ def test_the_text_fits_the_label_and_the_options_have_a_bottles_defaults():
     (dict(surface="cylinder", axis="z", length=0.2), "at most 0.12 m"),
     (dict(surface="cylinder", axis="z", text="Hello World, UR5e!"), "wrap=True"),
     (dict(surface="cylinder", position=(0.0, 0.35)), "three numbers"),
+    (dict(surface="cylinder", project_along=(1, 0, -1)), "across the cylinder's axis"),
+    (dict(surface="cylinder", project_along=(1, 0, 0)), "never meets its side"),
+    (dict(surface="cylinder", project_along=(0, 0, 1)), "points up"),
     (dict(surface="cylinder", position=(3.0, 0.0, 0.1)), "reach"),
 ])
 def test_bad_options_are_a_value_error_before_anything_runs(kwargs, words):
   with pytest.raises(ValueError, match=words):
     robowriter_dmc.load("plane_text", task_kwargs=dict(dict(text="Hi"), **kwargs))
+
+
+def test_text_projected_at_a_slant_lands_along_its_rays():
+  # From the arm's side, 27 degrees off the vertical: the pen comes in along the projection.
+  env = robowriter_dmc.load("plane_text", task_kwargs=dict(surface="cylinder", text=_TEXT,
+                                                           project_along=(0.0, 0.5, -1.0)))
+  run = runner.run_episode(env)
+  figures = report.evaluate(env.task, wall_time_s=run.wall_s)
+  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
+  assert run.fault is None and all(c.passed for c in grade), [c for c in grade if not c.passed]
+  assert figures.pen_down_line_error_rms_mm < 0.05
+  surface = env.task.surface
+  np.testing.assert_allclose(surface.projection.d, np.array([0.0, 0.5, -1.0]) / np.sqrt(1.25))
+  record = env.task.tip_record()
+  inking = record["pen_down"].astype(bool) & (record["ink_width"] > 0)
+  np.testing.assert_allclose(record["pen_axis"][inking],
+                             np.broadcast_to(surface.projection.d, (inking.sum(), 3)), atol=0.02)
+  # The ink is on the side where it faces the slanted pen within the limit, and it leans with
+  # it: centred on the arm's side of the top.
+  ink = np.concatenate(env.task.ink_polylines())
+  assert np.abs(surface.signed_distance(ink)).max() <= ink_lib.CONTACT_M
+  assert np.degrees(surface.steepness_rad(ink)).max() <= surfaces.MAX_STEEPNESS_DEG + 0.5
+  assert np.median(ink[:, 1]) < surface.centre[1] - 0.01
 
 
 def test_a_bottle_and_a_mug_stand_where_they_are_told():
