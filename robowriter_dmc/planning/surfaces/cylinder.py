@@ -9,6 +9,7 @@ far one on the inside (concave: the far wall, as the sphere's bowl).
 """
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -127,8 +128,7 @@ class Cylinder:
     """
     radial = self._across(np.atleast_2d(points) - np.asarray(self.centre))
     if not self.convex:
-      onward = self._across(self.projection.d)
-      onward /= np.linalg.norm(onward)
+      onward = np.array(self._onward)
       beside = radial - (radial @ onward)[:, None] * onward
       far = np.sqrt(np.maximum(self.radius_m**2 - (beside * beside).sum(axis=1), 0.0))
       radial = beside + far[:, None] * onward
@@ -136,12 +136,27 @@ class Cylinder:
 
   def normal_at(self, point):
     """(3,) the unit normal at one (3,) point: `normal` for the per-step case."""
-    if not self.convex:
-      return self.normal(point)[0]
+    offset = self._radial_at(point)
+    if not self.convex:  # the side's where the point's ray meets it, in plain floats
+      o = self._onward
+      along = offset[0] * o[0] + offset[1] * o[1] + offset[2] * o[2]
+      beside = [r - along * c for r, c in zip(offset, o)]
+      far = math.sqrt(max(self.radius_m**2 - sum(b * b for b in beside), 0.0))
+      offset = [b + far * c for b, c in zip(beside, o)]
+    scale = self._side / math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2)
+    return np.array([offset[0] * scale, offset[1] * scale, offset[2] * scale])
+
+  def _radial_at(self, point):
+    """[3 floats]: one (3,) point's offset from the axis, across it."""
     offset = [p - c for p, c in zip(point.tolist(), self.centre)]
     offset["xyz".index(self.axis)] = 0.0
-    scale = 1.0 / math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2)
-    return np.array([offset[0] * scale, offset[1] * scale, offset[2] * scale])
+    return offset
+
+  @functools.cached_property
+  def _onward(self):
+    """[3 floats]: the unit direction of the rays across the axis."""
+    onward = self._across(self.projection.d)
+    return (onward / np.linalg.norm(onward)).tolist()
 
   def signed_distance(self, points):
     """(N,) metres from the cylinder's side of (N, 3) points, positive on the pen's side;
@@ -152,20 +167,26 @@ class Cylinder:
     lines the half's edges run along, away: lifting out of a trough is not going into it.
     """
     points = np.asarray(points)
-    if points.ndim == 1 and self.convex:  # the per-step case: plain floats are faster
-      offset = [p - c for p, c in zip(points.tolist(), self.centre)]
-      offset["xyz".index(self.axis)] = 0.0
-      return math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2) - self.radius_m
-    radial = self._across(np.atleast_2d(points) - np.asarray(self.centre))
+    if points.ndim == 1:  # the per-step case: plain floats are faster
+      offset = self._radial_at(points)
+      radial = math.sqrt(offset[0]**2 + offset[1]**2 + offset[2]**2)
+      if self.convex:
+        return radial - self.radius_m
+      o = self._onward
+      before = -(offset[0] * o[0] + offset[1] * o[1] + offset[2] * o[2])
+      if before <= 0.0:
+        return self.radius_m - radial
+      beside = math.sqrt(max(radial**2 - before**2, 0.0))
+      return math.hypot(beside - self.radius_m, before)
+    radial = self._across(points - np.asarray(self.centre))
     distance = self._side * (np.linalg.norm(radial, axis=1) - self.radius_m)
     if not self.convex:
-      onward = self._across(self.projection.d)
-      onward /= np.linalg.norm(onward)
+      onward = np.array(self._onward)
       before = -(radial @ onward)  # how far a point is before the axis, against the rays
       beside = np.linalg.norm(radial + before[:, None] * onward, axis=1)
       rims = np.hypot(beside - self.radius_m, before)
       distance = np.where(before > 0.0, rims, distance)
-    return float(distance[0]) if points.ndim == 1 else distance
+    return distance
 
   def steepness_rad(self, points):
     """(N,) angles, radians, between the normal at (N, 3) points and the pen's approach."""

@@ -107,3 +107,14 @@ def test_bad_cylinders_and_misses_are_value_errors_saying_how_far():
   with pytest.raises(ValueError, match="measures.writable_region"):
     oblique.writable_region()
   assert bottle.max_curvature_per_m == pytest.approx(25.0)
+
+
+@pytest.mark.parametrize("convex", [True, False])
+def test_the_per_step_forms_agree_with_the_vector_ones_anywhere_at_a_slant(convex):
+  bottle = surfaces.Cylinder(**_BOTTLE, convex=convex,
+                             projection=surfaces.Projection((0.0, 0.5, -1.0)))
+  points = np.asarray(bottle.centre) + np.random.default_rng(3).uniform(-0.08, 0.08, (300, 3))
+  np.testing.assert_allclose([bottle.signed_distance(p) for p in points],
+                             bottle.signed_distance(points), atol=1e-15)
+  np.testing.assert_allclose([bottle.normal_at(p) for p in points], bottle.normal(points),
+                             atol=1e-15)
