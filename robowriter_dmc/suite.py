@@ -9,7 +9,7 @@ factories that hand `tasks.writing.WritingTask` its parts: the arena, the
 arm, the writing tool (a pen or a brush on the flange, and how it meets the
 surface), and the prop that carries the written surface (a desk with its
 sheet, or a spherical cap). What each task takes is `options.OPTIONS`: a
-task's keyword arguments are checked there into one `options.TaskSettings`
+task's keyword arguments are checked there into one `settings.TaskSettings`
 before anything is built.
 """
 
@@ -22,6 +22,7 @@ from dm_control.utils import containers
 from robowriter_dmc import checked
 from robowriter_dmc import dm_control_compat
 from robowriter_dmc import options
+from robowriter_dmc import settings as settings_lib
 from robowriter_dmc.entities import arena as arena_lib
 from robowriter_dmc.entities import bottle
 from robowriter_dmc.entities import mesh_prop
@@ -214,7 +215,7 @@ def _writing(task_name, content_of, random, time_limit, environment_kwargs, task
   """A task's environment: its options checked, its parts made and handed to the task."""
   random = checked.seed(random)
   environment_kwargs = _checked_environment_kwargs(environment_kwargs)
-  settings = options.check(task_name, _tags(task_name), task_options)
+  settings = settings_lib.check(task_name, _tags(task_name), task_options)
   surface = _SURFACE_PARTS[settings.surface](settings)
   area = surface.area
   text, drawing = content_of(settings, area)

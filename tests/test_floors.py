@@ -31,6 +31,7 @@ _FLOORS = {
     "control": 2,  # servo, pen kinematics, admittance, the external mode's policies
     "perception": 2,  # the camera model and the sheet finder
     "options": 3,  # the task options
+    "settings": 3,  # the task options checked together
     "entities": 3,  # the Composer entities
     "dm_control_compat": 3,  # dm_control's private parts, behind one module
     "tasks": 4,  # the Composer tasks

@@ -9,6 +9,7 @@ import robowriter_dmc
 from robowriter_dmc import checked
 from robowriter_dmc import cli
 from robowriter_dmc import options
+from robowriter_dmc import settings
 from robowriter_dmc import suite
 from robowriter_dmc.grading import roster
 
@@ -18,7 +19,7 @@ _WORDS = {options.FLAG: None, options.NUMBER: "0.03", options.TEXT: "Hi", option
 
 
 def test_every_option_fills_one_settings_field_and_every_field_has_its_option():
-  fields = {f.name for f in dataclasses.fields(options.TaskSettings)} - {"timing_params"}
+  fields = {f.name for f in dataclasses.fields(settings.TaskSettings)} - {"timing_params"}
   named = [o.field or o.name for o in options.OPTIONS if not o.timing]
   assert sorted(named) == sorted(fields)
 
@@ -49,7 +50,7 @@ def test_a_task_is_checked_into_the_tables_defaults(task_name):
                                               ("plane_text", "name"), ("plane_name", "text")])
 def test_an_option_of_other_tasks_names_the_tasks_that_take_it(task_name, option):
   with pytest.raises(ValueError) as error:
-    options.check(task_name, tuple(task_name.split("_")), {option: None})
+    settings.check(task_name, tuple(task_name.split("_")), {option: None})
   message = str(error.value)
   assert f"unknown task_kwargs ['{option}'] for {task_name}" in message
   assert f"{option} ({'/'.join(options.BY_NAME[option].tasks)} tasks)" in message

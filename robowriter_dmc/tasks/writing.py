@@ -64,7 +64,7 @@ class WritingTask(composer.Task):
   Args:
     text: what to write; "\\n" starts a new line.
     surface: the planned `surfaces.Plane` or `surfaces.Sphere`.
-    settings: the task's `options.TaskSettings`, checked (`options.OPTIONS`
+    settings: the task's `settings.TaskSettings`, checked (`options.OPTIONS`
       says what each does). With `surface_jitter` the observation
       `surface_offset`, (5,) (dx, dy, dz, yaw, dr) in m, m, m, rad, m, gives
       each episode's draw; with `contact` the observation `pen_force`, N,
@@ -253,7 +253,7 @@ class WritingTask(composer.Task):
 
   @property
   def settings(self):
-    """The task's `options.TaskSettings`."""
+    """The task's `settings.TaskSettings`."""
     return self._settings
 
   @property

@@ -34,7 +34,7 @@ _FORMATS = ("stl", "obj", "ply")
 _CREASE_DEG = 40.0
 # Beyond this outside the mesh's bounding box the per-step distance is the box's, m: far
 # farther than the 1 cm a contact patch reaches (`contact_patch.HALF_M`) or the pen may go in.
-_FAR_M = 0.02
+FAR_M = 0.02
 
 
 def load_mesh(path):
@@ -291,7 +291,7 @@ class MeshSurface:
     The exact distance to the faces (trimesh's closest point), signed by the
     smoothed normal there. A float for one (3,) point, from the per-step field
     (`field.py`: its bound there); outside the field, exact within
-    `_FAR_M` of the mesh's bounding box, and beyond it the distance to the box:
+    `FAR_M` of the mesh's bounding box, and beyond it the distance to the box:
     a lower bound, positive (nothing there is in the material), for the arm's
     approach and return, which trimesh's query (4 ms) made 15 times slower
     than the plane's.
@@ -304,7 +304,7 @@ class MeshSurface:
       low, high = self._box
       gap = math.sqrt(sum(max(lo - p, 0.0, p - hi)**2
                           for lo, p, hi in zip(low, points.tolist(), high)))
-      return gap if gap > _FAR_M else float(self.signed_distance(points[None])[0])
+      return gap if gap > FAR_M else float(self.signed_distance(points[None])[0])
     closest, distance, faces = self._closest(points)
     side = np.sign(((points - closest) * self.smoothed_normals(faces, closest)).sum(axis=1))
     return side * distance

@@ -66,7 +66,7 @@ def test_the_per_step_field_agrees_with_trimeshs_exact_distance_within_its_bound
   np.testing.assert_allclose(bottle.project_point(*uv[0]), on[0], atol=bound)
   # Off the field (its footprint), near the mesh, the exact query answers; far from it, the
   # distance to its bounding box: positive, and no more than the exact distance.
-  near = np.array([0.0, bottle.mesh.bounds[0, 1] - 0.5 * mesh_lib._FAR_M, 0.06])  # beside it
+  near = np.array([0.0, bottle.mesh.bounds[0, 1] - 0.5 * mesh_lib.FAR_M, 0.06])  # beside it
   assert bottle.signed_distance(near) == bottle.signed_distance(near[None])[0] > 0.0
   far = np.array([0.0, 0.6, 0.3])
   box_gap = math.hypot(0.6 - bottle.mesh.bounds[1, 1], 0.3 - bottle.mesh.bounds[1, 2])
