@@ -18,6 +18,7 @@ from dm_control import suite as dm_suite
 from dm_control.composer import observation
 from dm_control.composer.observation import updater as updater_lib
 from dm_control.mujoco import engine
+from dm_control.rl import control
 from dm_control.utils import containers
 import mujoco
 import numpy as np
@@ -35,7 +36,10 @@ _PRIVATE_NAMES = frozenset({
     "_time_limit", "_contexts", "_DOMAINS", "_get_tasks", "_get_tasks_by_domain",
     "_make_observation_updater", "_delayed_observation_padding",
     "_strip_singleton_obs_buffer_dim", "_enabled_structure", "_enabled_list",
-    "_physics_steps_per_control_step", "_step_counter"})
+    "_physics_steps_per_control_step", "_step_counter", "_strip_singleton_buffer_dim",
+    "_warnings_cause_exception", "_INVALID_PHYSICS_STATE", "_substep", "_hooks",
+    "_before_substep", "_after_substep", "_physics_proxy", "_reset_next_step",
+    "_observation_updater", "_n_sub_steps", "_raise_exception_on_physics_error"})
 # Private names with a public twin that the package uses instead, compat included.
 _PUBLIC_TWINS = {"_scene": (engine.Camera, "scene")}
 _STEPS = 40
@@ -103,6 +107,49 @@ def test_unchecked_physics_step_leaves_other_steps_to_physics_step(env):
   assert dm_control_compat.unchecked_physics_step(physics) == physics.step
 
 
+def test_checked_physics_step_steps_as_physics_step_does(env):
+  ours, theirs = env.physics.copy(), env.physics.copy()
+  ours.legacy_step = theirs.legacy_step = True
+  ours.data.ctrl[:] = theirs.data.ctrl[:] = np.linspace(-0.3, 0.3, ours.model.nu)
+  step = dm_control_compat.checked_physics_step(ours)
+  assert step != ours.step
+  for _ in range(_STEPS):
+    step()
+    theirs.step()
+  for a, b in zip(_physics_fields(ours), _physics_fields(theirs)):
+    np.testing.assert_array_equal(a, b, err_msg=_changed("what Physics.step does in a step"))
+  physics = env.physics.copy()
+  physics.legacy_step = False
+  assert dm_control_compat.checked_physics_step(physics) == physics.step
+
+
+def _diverging(physics):
+  physics.data.qvel[:] = np.nan  # MuJoCo warns of a bad qacc or qvel and resets the state
+  return physics
+
+
+def test_checked_physics_step_raises_and_logs_as_physics_steps_check_does(env):
+  assert "{warning_names}" in engine._INVALID_PHYSICS_STATE, _changed(
+      "the check's message `engine._INVALID_PHYSICS_STATE`")
+  ours, theirs = _diverging(env.physics.copy()), _diverging(env.physics.copy())
+  ours.legacy_step = theirs.legacy_step = True
+  with pytest.raises(control.PhysicsError) as raised:
+    theirs.step()
+  with pytest.raises(control.PhysicsError) as ours_raised:
+    dm_control_compat.checked_physics_step(ours)()
+  assert str(ours_raised.value) == str(raised.value)
+  np.testing.assert_array_equal(ours.data.warning.number, theirs.data.warning.number)
+  # Inside suppress_physics_errors the check logs instead (`_warnings_cause_exception`).
+  quiet = _diverging(env.physics.copy())
+  quiet.legacy_step = True
+  step = dm_control_compat.checked_physics_step(quiet)
+  with quiet.suppress_physics_errors():
+    assert quiet._warnings_cause_exception is False, _changed(
+        "what suppress_physics_errors sets (`_warnings_cause_exception`)")
+    step()
+  assert quiet._warnings_cause_exception is True
+
+
 def test_rendering_contexts_if_made_sees_contexts_without_making_them():
   physics = dm_mujoco.Physics.from_xml_string("<mujoco><worldbody/></mujoco>")
   try:
@@ -167,14 +214,55 @@ def test_the_updater_and_environment_keep_what_the_quick_updater_reads(env):
   assert isinstance(updater, dm_control_compat._QuickUpdater), _changed(
       "when composer.Environment calls `_make_observation_updater`")
   for name in ("_enabled_structure", "_enabled_list", "_physics_steps_per_control_step",
-               "_step_counter"):
+               "_step_counter", "_strip_singleton_buffer_dim"):
     assert hasattr(updater, name), _changed(f"observation.Updater's `{name}`")
   assert updater._enabled_list, "no enabled observables to check"
   for enabled in updater._enabled_list:
-    for name in ("update_interval", "delay", "buffer_size", "update_schedule"):
+    for name in ("update_interval", "delay", "buffer_size", "update_schedule", "buffer",
+                 "observation_callable"):
       assert hasattr(enabled, name), _changed(f"the updater's enabled observables' `{name}`")
+    assert callable(enabled.buffer.read), _changed("the observables' buffers' `read`")
   assert (updater_lib.DEFAULT_UPDATE_INTERVAL, updater_lib.DEFAULT_DELAY) == (1, 0), _changed(
       "the updater's plain observable (DEFAULT_UPDATE_INTERVAL, DEFAULT_DELAY)")
+
+
+def _calls_in_order(source, calls):
+  """Whether `source` has each of `calls`, each after the one before."""
+  at = 0
+  for call in calls:
+    at = source.find(call, at)
+    if at < 0:
+      return False
+  return True
+
+
+def test_composers_step_is_the_one_the_direct_step_takes(env):
+  """The direct step makes composer's calls in composer's order: if composer changes its step,
+  this names what moved."""
+  step = inspect.getsource(composer.Environment.step)
+  assert _calls_in_order(step, [
+      "self._reset_next_step", "self._hooks.before_step(",
+      "self._observation_updater.prepare_for_next_control_step()", "self._substep(",
+      "except control.PhysicsError", "self._raise_exception_on_physics_error",
+      "self._hooks.after_step(", "self._observation_updater.update()",
+      "self._task.get_reward(", "self._task.get_discount(",
+      "self._task.should_terminate_episode(", "self._time_limit",
+      "self._observation_updater.get_observation()", "StepType.MID", "StepType.LAST"]), _changed(
+          "composer.Environment.step, which QuickObservationEnvironment.step takes directly")
+  substep = inspect.getsource(composer.Environment._substep)
+  assert _calls_in_order(substep, [
+      "self._hooks.before_substep(", "self._physics.step()", "self._hooks.after_substep("]), (
+          _changed("composer.Environment._substep"))
+  for name in ("_reset_next_step", "_hooks", "_observation_updater", "_n_sub_steps",
+               "_physics_proxy", "_raise_exception_on_physics_error", "_time_limit"):
+    assert hasattr(env, name), _changed(f"composer.Environment's `{name}`")
+  for name in ("_before_substep", "_after_substep"):
+    hook = getattr(env._hooks, name, None)
+    assert hasattr(hook, "entity_hooks") and hasattr(hook, "extra_hooks"), _changed(
+        f"composer's hooks' `{name}`")
+  env.reset()
+  assert env._direct_step is not None, "the writing tasks' environments step directly"
+  assert env._observation_updater._read is not None, "and read their observations at once"
 
 
 def _general_path_calls(monkeypatch):
@@ -188,26 +276,107 @@ def _general_path_calls(monkeypatch):
   return calls
 
 
-def test_the_quick_updater_observes_what_composers_own_updater_does(monkeypatch):
+def _composers_own(quick, task_name, kwargs, **environment_kwargs):
+  """composer.Environment itself, on the same task as `quick`, set up as the suite sets ours."""
+  return composer.Environment(
+      robowriter_dmc.load(task_name, task_kwargs=kwargs).task,
+      time_limit=dm_control_compat.time_limit_s(quick), random_state=kwargs.get("random"),
+      **dict(dict(strip_singleton_obs_buffer_dim=True, raise_exception_on_physics_error=False,
+                  recompile_mjcf_every_episode=False), **environment_kwargs))
+
+
+def _assert_same_timesteps(a, b, where):
+  assert (a.step_type, a.reward, a.discount) == (b.step_type, b.reward, b.discount), where
+  assert list(a.observation) == list(b.observation), where
+  for key, value in a.observation.items():
+    other = b.observation[key]
+    assert (value.dtype, value.shape) == (other.dtype, other.shape), f"{key} {where}"
+    assert value.tobytes() == other.tobytes(), f"{key} {where}: {_changed('the updater')}"
+
+
+def _step_both(quick, plain, steps, actions=None):
+  """Steps both `steps` times (zeros, or `actions(step)`), past the episodes' ends; checks that
+  they give the same timesteps throughout. Returns the number of episodes begun."""
+  a, b = quick.reset(), plain.reset()
+  episodes = 1
+  for step in range(steps):
+    _assert_same_timesteps(a, b, f"at step {step}")
+    action = np.zeros(6) if actions is None else actions(step)
+    episodes += a.last()
+    a, b = quick.step(action), plain.step(action)
+  return episodes
+
+
+def test_the_quick_environment_observes_and_steps_what_composers_own_does(monkeypatch):
   kwargs = {"text": "Hi", "random": 0}
   quick = robowriter_dmc.load("plane_text", task_kwargs=kwargs)
-  plain = composer.Environment(
-      robowriter_dmc.load("plane_text", task_kwargs=kwargs).task, random_state=0,
-      strip_singleton_obs_buffer_dim=True, raise_exception_on_physics_error=False,
-      recompile_mjcf_every_episode=False)
+  plain = _composers_own(quick, "plane_text", kwargs)
   assert type(plain._observation_updater) is observation.Updater
   calls = _general_path_calls(monkeypatch)
-  a, b = quick.reset(), plain.reset()
-  zeros = np.zeros(quick.action_spec().shape)
-  for step in range(_STEPS + 1):
-    assert a.observation.keys() == b.observation.keys()
-    for key in a.observation:
-      np.testing.assert_array_equal(a.observation[key], b.observation[key],
-                                    err_msg=f"{key} at step {step}: {_changed('the updater')}")
-    a, b = quick.step(zeros), plain.step(zeros)
+  steps = int(round(quick.task.minimum_time_limit_s() / quick.control_timestep())) + 50
+  assert _step_both(quick, plain, steps) == 2  # into a second episode, after a reset
   # Composer's own took its general path every step; ours never needed it.
   assert [c for c in calls if c is plain._observation_updater] and not [
       c for c in calls if c is quick._observation_updater]
+  assert quick._direct_step is not None and quick._observation_updater._read is not None
+
+
+@pytest.mark.parametrize("task_name,kwargs", [
+    ("sphere_text", {"text": "Hi", "random": 1, "contact": True}),  # pen_force
+    ("plane_text", {"text": "Hi", "random": 2, "surface_jitter": True}),  # surface_offset
+    ("sphere_text", {"text": "Hi", "random": 3, "controller": "external"}),
+])
+def test_every_observation_of_every_mode_is_composers_own(task_name, kwargs):
+  quick = robowriter_dmc.load(task_name, task_kwargs=kwargs)
+  plain = _composers_own(quick, task_name, kwargs)
+  rng = np.random.RandomState(5)
+  spec = quick.action_spec()
+  offsets = rng.uniform(spec.minimum, spec.maximum, (400, 6)) * 0.05
+  _step_both(quick, plain, 400, lambda step: offsets[step])
+  assert quick._observation_updater._read is not None
+
+
+def _corrupted(value, random_state):
+  return value + random_state.normal(size=value.shape)
+
+
+@pytest.mark.parametrize("change,direct,together", [
+    ("corruptor", True, False),  # each read on its own, corrupted as composer corrupts it
+    ("buffer_size", False, False),  # composer's own buffers
+    ("strip", False, False),  # composer's own buffers, with their leading dimension
+    ("disabled", True, False),  # not all of them: each read on its own
+])
+def test_observables_set_up_otherwise_are_observed_as_composer_observes_them(
+    change, direct, together):
+  kwargs = {"text": "Hi", "random": 0}
+  environment_kwargs = {"strip_singleton_obs_buffer_dim": False} if change == "strip" else {}
+  quick = robowriter_dmc.load("plane_text", task_kwargs=kwargs,
+                              environment_kwargs=environment_kwargs)
+  plain = _composers_own(quick, "plane_text", kwargs, **environment_kwargs)
+  for env in (quick, plain):
+    observables = env.task.observables
+    if change == "corruptor":
+      observables["joint_pos"].corruptor = _corrupted
+    elif change == "buffer_size":
+      observables["pen_tip_pos"].buffer_size = 2
+    elif change == "disabled":
+      observables["progress"].enabled = False
+  _step_both(quick, plain, 300)
+  updater = quick._observation_updater
+  assert updater.direct is direct and (updater.direct and updater._read is not None) is together
+
+
+def test_with_an_extra_hook_the_environment_steps_as_composers_own(monkeypatch):
+  kwargs = {"text": "Hi", "random": 0}
+  quick = robowriter_dmc.load("plane_text", task_kwargs=kwargs)
+  plain = _composers_own(quick, "plane_text", kwargs)
+  seen = []
+  for env in (quick, plain):
+    env.add_extra_hook("after_substep", lambda physics, random_state: seen.append(1))
+  _step_both(quick, plain, 100)
+  assert len(seen) == 2 * 100 and quick._direct_step is None  # composer's own step
+  quick.reset()
+  assert quick._direct_step is None
 
 
 def _names_in(tree):

@@ -23,6 +23,8 @@ _REWARD_SCALE = math.sqrt(-2.0 * math.log(0.1))
 # (the runner's zero actions; a policy's own zeros are checked like any action).
 ZEROS = np.zeros(6)
 ZEROS.flags.writeable = False
+_ZERO_BYTES = ZEROS.tobytes()
+_FLOAT64 = ZEROS.dtype
 
 
 def tracking_reward(distance_m):
@@ -49,11 +51,19 @@ def action_spec(external, joint_names):
 
 
 def checked(action, spec):
-  """The action as (6,) float64 within `spec` (clipped), or a ValueError saying what is wrong."""
+  """The action as (6,) float64 within `spec` (clipped), or a ValueError saying what is wrong.
+
+  Six zeros (+0.0, the common case: `np.zeros(6)`, "follow the plan") come
+  back as `ZEROS`, which the task need not add: x + 0.0 is x but for a
+  -0.0, which a servo target never is (a joint angle is a sum, and a sum
+  is -0.0 only of two -0.0).
+  """
   if action is ZEROS:
     return action
-  if isinstance(action, np.ndarray) and action.dtype == np.float64 and action.shape == (6,):
-    if not np.count_nonzero(action):  # zeros, the common case: finite and within any bounds
+  if isinstance(action, np.ndarray) and action.dtype is _FLOAT64 and action.shape == (6,):
+    if action.tobytes() == _ZERO_BYTES:  # one comparison of 48 bytes: cheaper than counting
+      return ZEROS
+    if not np.count_nonzero(action):  # zeros with a -0.0: finite and within any bounds
       return action
     array = action
   else:

@@ -28,6 +28,10 @@ from robowriter_dmc import dm_control_compat
 class WritingEnvironment(dm_control_compat.QuickObservationEnvironment):
   """A `composer.Environment` that can also flatten its observations.
 
+  With `flat_observation=True` it is a `FlatWritingEnvironment`, which
+  flattens each timestep's: this class's own steps are composer's (quicker,
+  `dm_control_compat.QuickObservationEnvironment`), with nothing between.
+
   Args:
     task: the `WritingTask`.
     flat_observation: if True, observations are one flat float64 array
@@ -35,9 +39,19 @@ class WritingEnvironment(dm_control_compat.QuickObservationEnvironment):
     **kwargs: `composer.Environment`'s own keyword arguments.
   """
 
+  def __new__(cls, task=None, flat_observation=False, **kwargs):
+    del task, kwargs
+    if flat_observation and cls is WritingEnvironment:
+      cls = FlatWritingEnvironment
+    return super().__new__(cls)
+
   def __init__(self, task, flat_observation=False, **kwargs):
     self._flat_observation = bool(flat_observation)
     super().__init__(task, **kwargs)
+
+
+class FlatWritingEnvironment(WritingEnvironment):
+  """A `WritingEnvironment` whose observations are one flat float64 vector, the suite's way."""
 
   def reset(self):
     return self._flatten(super().reset())
@@ -47,14 +61,10 @@ class WritingEnvironment(dm_control_compat.QuickObservationEnvironment):
 
   def observation_spec(self):
     spec = super().observation_spec()
-    if not self._flat_observation:
-      return spec
     size = sum(int(np.prod(s.shape)) for s in spec.values())
     return collections.OrderedDict(
         [(control.FLAT_OBSERVATION_KEY,
           specs.Array((size,), np.float64, name=control.FLAT_OBSERVATION_KEY))])
 
   def _flatten(self, timestep):
-    if not self._flat_observation:
-      return timestep
     return timestep._replace(observation=control.flatten_observation(timestep.observation))

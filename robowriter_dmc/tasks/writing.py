@@ -20,7 +20,9 @@ user or a grader (the plan, the surface where it lies, the tip's record and
 its ink) are its properties and queries below the Composer hooks.
 """
 
+import functools
 import math
+import struct
 
 from dm_control import composer
 from dm_control import mjcf
@@ -474,7 +476,15 @@ class WritingTask(composer.Task):
     self._tool.bind(physics)
     self._prop_follows = self._prop.follows
     self._model = physics.model.ptr
-    self._data = physics.data.ptr
+    self._data = data = physics.data.ptr
+    # Views of MuJoCo's state, made once: MuJoCo writes each step's into the same memory.
+    kin = self._kinematics
+    if not (isinstance(kin.qpos_index, slice) and isinstance(kin.dof_index, slice)):
+      raise ValueError("the arm's joints must be consecutive in the model's qpos and dofs")
+    self._joint_pos, self._joint_vel = data.qpos[kin.qpos_index], data.qvel[kin.dof_index]
+    self._tip = data.site_xpos[self._tip_site_id]
+    self._tip_axis = data.site_xmat[kin.site_id, 2::3]  # the pen's axis: the site's z column
+    self._observations.bind(self._joint_pos, self._joint_vel, self._tip)
     self._bound_physics = physics
 
   def _find_sheet(self, physics):
@@ -508,26 +518,105 @@ class WritingTask(composer.Task):
     return episode.pen_axes(self._axis_mode, self._surface, target)
 
   def _make_observables(self):
-    # They read the bound MjData (the physics' own, see `_bind`): through the
-    # physics wrapper each read costs several times more, every step.
-    clock = self._clock
-    items = dict(
-        joint_pos=lambda _: self._data.qpos[self._kinematics.qpos_index].copy(),
-        joint_vel=lambda _: self._data.qvel[self._kinematics.dof_index].copy(),
-        pen_tip_pos=lambda _: self._data.site_xpos[self._tip_site_id].copy(),
-        pen_target_pos=lambda _: np.array(clock.target_pos),
-        pen_target_vel=lambda _: np.array(clock.target_vel),
-        pen_target_axis=lambda _: np.array(clock.target_axis),
-        pen_down=lambda _: np.array([float(clock.pen_down)]),
-        progress=lambda _: np.array([clock.progress]),
-    )
-    if self._tool.setpoint_n is not None:
-      items["pen_force"] = lambda _: np.array([self._tool.force_n])
-    if self._placement.jitter_bounds is not None:
-      # The episode's draw: from reset to reset the first observation differs.
-      items["surface_offset"] = lambda _: np.array(self._placement.offset.as_tuple())
+    self._observations = _Observations(
+        self._clock, self._tool if self._tool.setpoint_n is not None else None,
+        self._placement if self._placement.jitter_bounds is not None else None)
     observables = {}
-    for name, function in items.items():
-      observables[name] = observable.Generic(function)
+    for name in self._observations.names:
+      observables[name] = _Observable(self._observations, name)
       observables[name].enabled = True
     return observables
+
+
+class _Observations:
+  """The task's observations, each on its own (`read_one`) or all at once (`read`).
+
+  They read views of the MjData the task has bound (the physics' own,
+  `bind`): through the physics wrapper each read costs several times more,
+  every step. `read` makes a step's observations in one go: the numbers written
+  into one new float64 array, each observation a view of its part, the
+  same numbers `read_one` gives (tests/tasks/test_observations.py checks
+  it every step). The environment's updater calls it instead of each
+  observable's callable when it observes all of them
+  (`dm_control_compat._QuickUpdater`).
+
+  Args:
+    clock: the task's `plan_clock.PlanClock`.
+    tool: the writing tool, if its force is observed (`pen_force`), else None.
+    placement: the `placement.SurfacePlacement`, if its draw is observed
+      (`surface_offset`), else None.
+  """
+
+  _WIDTHS = dict(joint_pos=6, joint_vel=6, pen_tip_pos=3, pen_target_pos=3, pen_target_vel=3,
+                 pen_target_axis=3, pen_down=1, progress=1, pen_force=1, surface_offset=5)
+
+  def __init__(self, clock, tool, placement):
+    self._clock, self._tool, self._placement = clock, tool, placement
+    one = dict(
+        joint_pos=lambda: self._joint_pos.copy(),
+        joint_vel=lambda: self._joint_vel.copy(),
+        pen_tip_pos=lambda: self._tip.copy(),
+        pen_target_pos=lambda: np.array(clock.target_pos),
+        pen_target_vel=lambda: np.array(clock.target_vel),
+        pen_target_axis=lambda: np.array(clock.target_axis),
+        pen_down=lambda: np.array([float(clock.pen_down)]),
+        progress=lambda: np.array([clock.progress]),
+    )
+    if tool is not None:
+      one["pen_force"] = lambda: np.array([tool.force_n])
+    if placement is not None:
+      # The episode's draw: from reset to reset the first observation differs.
+      one["surface_offset"] = lambda: np.array(placement.offset.as_tuple())
+    self._one = one
+    self.names = tuple(one)
+    self._parts, start = [], 0
+    for name in self.names:
+      self._parts.append((name, slice(start, start + self._WIDTHS[name])))
+      start += self._WIDTHS[name]
+    self._size = start
+    self._pack = struct.Struct(f"{start}d").pack_into
+
+  def bind(self, joint_pos, joint_vel, tip):
+    """Reads the arm's joints and the tip from these views of MuJoCo's state from now on."""
+    self._joint_pos, self._joint_vel, self._tip = joint_pos, joint_vel, tip
+
+  def read_one(self, name):
+    """The observation `name` now: a new array."""
+    return self._one[name]()
+
+  def read(self):
+    """{name: observation} now, in `names`' order: views of one new array."""
+    clock = self._clock
+    extra = []
+    if self._tool is not None:
+      extra.append(self._tool.force_n)
+    if self._placement is not None:
+      extra += self._placement.offset.as_tuple()
+    values = np.empty(self._size)
+    self._pack(values, 0, *self._joint_pos.tolist(), *self._joint_vel.tolist(),
+               *self._tip.tolist(),
+               *clock.target_pos.tolist(), *clock.target_vel.tolist(),
+               *clock.target_axis.tolist(), float(clock.pen_down), clock.progress, *extra)
+    return {name: values[part] for name, part in self._parts}
+
+
+class _Observable(observable.Observable):
+  """One of the task's observations: a new float64 array each call.
+
+  `observable.Generic` calls its function through a lambda of its own, with
+  the physics; these read the MjData the task has bound, so the updater
+  calls `read_one` itself. `returns_new_array` tells the environment's
+  updater that the value needs no copy, and `observations` that it may read
+  them all at once.
+  """
+
+  returns_new_array = True
+
+  def __init__(self, observations, name):
+    super().__init__(update_interval=1, buffer_size=None, delay=None, aggregator=None,
+                     corruptor=None)
+    self.observations, self._name = observations, name
+
+  def _callable(self, physics):
+    del physics  # the task's bound MjData is the physics' own
+    return functools.partial(self.observations.read_one, self._name)
