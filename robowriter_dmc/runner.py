@@ -1,8 +1,8 @@
 """Running a writing episode to its end: the built-in controller fast, or any policy.
 
 With the built-in controller and zero actions nobody reads the observations,
-and building them (with the reward and composer's own bookkeeping) makes a
-step about 1.5 times as long (bench/env_step.py). Exporting, grading and
+and building them (with the reward and the environment's own bookkeeping)
+makes a step 1.3 to 1.4 times as long (bench/env_step.py). Exporting, grading and
 benchmarks need only what the task records of the pen tip, so `run_episode`
 then calls what `composer.Environment.step` calls of the task and the
 physics, in the same order, and skips the rest. The trajectory is the same,
@@ -14,6 +14,7 @@ import dataclasses
 import time
 from typing import Optional
 
+from dm_control import composer
 import numpy as np
 import tqdm
 
@@ -136,6 +137,9 @@ def _fast_loop(env, policy, bar, every_step, stride):
   action = actions.ZEROS  # the tasks' (6,) zeros, read-only: their check passes them as they are
   substeps = int(round(env.control_timestep() / physics.timestep()))
   step = dm_control_compat.unchecked_physics_step(physics)
+  # composer.Task's substep hooks do nothing: a task that keeps them is stepped without calls.
+  substep_hooks = (type(task).before_substep is not composer.Task.before_substep
+                   or type(task).after_substep is not composer.Task.after_substep)
   data = physics.data.ptr  # MuJoCo's own: `physics.time()` costs a microsecond a step more
   steps, terminated = 0, False
   if every_step:
@@ -150,10 +154,14 @@ def _fast_loop(env, policy, bar, every_step, stride):
         terminated = True
         break
     task.before_step(physics, action, random_state)
-    for _ in range(substeps):
-      task.before_substep(physics, action, random_state)
-      step()
-      task.after_substep(physics, random_state)
+    if substep_hooks:
+      for _ in range(substeps):
+        task.before_substep(physics, action, random_state)
+        step()
+        task.after_substep(physics, random_state)
+    else:
+      for _ in range(substeps):
+        step()
     task.after_step(physics, random_state)
     steps += 1
     if every_step and steps % stride == 0:

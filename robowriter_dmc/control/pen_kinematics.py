@@ -31,7 +31,9 @@ class PenKinematics:
     self.dof_index = as_slice(physics.bind(joints).dofadr)
     self.site_id = int(physics.bind(tip_site).element_id)
     self._jacobian = np.zeros((6, self._model.nv))  # positional rows, then rotational
+    self._jac_pos, self._jac_rot = self._jacobian[:3], self._jacobian[3:]
     self._all_dofs = self.dof_index == slice(0, self._model.nv)
+    self._viewed = self._views = None  # `now`'s MjData, and its views
 
   def read(self, data):
     """(tip_pos, jac_pos, pen_axis, jac_rot) from `data` whose kinematics are current.
@@ -39,10 +41,34 @@ class PenKinematics:
     The axis is the pen's direction from flange to tip (unit vector); the
     Jacobians are (3, n) over the arm's joints.
     """
-    mujoco.mj_jacSite(self._model, data, self._jacobian[:3], self._jacobian[3:], self.site_id)
+    mujoco.mj_jacSite(self._model, data, self._jac_pos, self._jac_rot, self.site_id)
     jacobian = self._jacobian.copy() if self._all_dofs else self._jacobian[:, self.dof_index]
     axis = data.site_xmat[self.site_id, 2::3].copy()  # the site frame's z column
     return data.site_xpos[self.site_id].copy(), jacobian[:3], axis, jacobian[3:]
+
+  def now(self, data):
+    """(joint_pos, tip_pos, jac_pos, pen_axis, jac_rot) of `data` whose kinematics are current.
+
+    `read` and the joints' angles, without copies: for a caller that uses
+    them at once (the controller, every step). The angles, the tip and the
+    axis are views of `data` (made once per MjData: MuJoCo writes into the
+    same memory each step), the Jacobians this object's own; all change
+    with the next step, or the next call.
+    """
+    if data is not self._viewed:
+      joint_pos = data.qpos[self.qpos_index] if isinstance(self.qpos_index, slice) else None
+      self._views = joint_pos, data.site_xpos[self.site_id], data.site_xmat[self.site_id, 2::3]
+      self._viewed = data
+    joint_pos, tip_pos, axis = self._views
+    if joint_pos is None:  # joints not consecutive in qpos: no view of them
+      joint_pos = data.qpos[self.qpos_index]
+    mujoco.mj_jacSite(self._model, data, self._jac_pos, self._jac_rot, self.site_id)
+    if self._all_dofs:
+      jac_pos, jac_rot = self._jac_pos, self._jac_rot
+    else:
+      jacobian = self._jacobian[:, self.dof_index]
+      jac_pos, jac_rot = jacobian[:3], jacobian[3:]
+    return joint_pos, tip_pos, jac_pos, axis, jac_rot
 
   def at(self, joint_pos):
     """Like `read`, for the arm at `joint_pos` (rad), on a scratch copy of the state."""

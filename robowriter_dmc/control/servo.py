@@ -52,8 +52,8 @@ class BuiltinController:
       sample: the plan's `PlanSample` now (at the task's `plan_time_s`).
     """
     kin = self._kinematics
-    q = data.qpos[kin.qpos_index]
     if sample.joint_pos is not None:
+      q = data.qpos[kin.qpos_index]
       # Joint space: aim the servo at the plan now with its velocity and torque
       # fed forward, kp ctrl = kp q* + kv dq* + M qdd* + c(q, dq), so the error
       # it leaves is zero at any constant speed (and no step's lead to undo at
@@ -66,6 +66,6 @@ class BuiltinController:
       lead_s = self._step_and_lead_s - self._step_s
       ctrl = sample.joint_pos + lead_s * sample.joint_vel + torque[kin.dof_index] / self._stiffness
       return (ctrl - q) / self._step_and_lead_s  # the velocity `servo_targets` turns into ctrl
-    tip_pos, jac_pos, tip_axis, jac_rot = kin.read(data)
+    q, tip_pos, jac_pos, tip_axis, jac_rot = kin.now(data)
     return self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
                                    tip_axis, jac_rot, self._pen_axis(sample.tip_pos))

@@ -20,6 +20,7 @@ the spin about the pen free for the posture task.
 """
 
 import dataclasses
+import struct
 
 import numpy as np
 from scipy.linalg import lapack
@@ -28,6 +29,8 @@ from scipy.linalg import lapack
 # projector, `pen_speed_limits`): J J^T's entries are of order 0.1 to 1 (m,
 # and unit axis rows), so this is exact to 1e-12 away from singularities.
 _NULL_SPACE_DAMPING = 1e-12
+# Six doubles into a (2, 3) array's memory: the normal basis, every control step.
+_PACK_NORMAL = struct.Struct("6d").pack_into
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -56,6 +59,7 @@ class DifferentialIK:
                        {n: self.damping**2 * np.eye(n) for n in (3, 5)})
     object.__setattr__(self, "_vanishing_identity",
                        {n: _NULL_SPACE_DAMPING * np.eye(n) for n in (3, 5)})
+    object.__setattr__(self, "_normal", np.zeros((2, 3)))  # each step's normal basis
 
   def joint_velocity(self, q, tip_pos, jac_pos, target_pos, target_vel=None,
                      tip_axis=None, jac_rot=None, target_axis=None):
@@ -84,13 +88,15 @@ class DifferentialIK:
       # Two rows, along directions normal to the pen: they span what
       # P = I - a a^T keeps, so the least-squares problem is P's, and J stays
       # full-rank away from singularities.
-      normal = _normal_basis(tip_axis)
       (ax, ay, az), (bx, by, bz) = tip_axis.tolist(), target_axis.tolist()
+      basis = _normal_rows(ax, ay, az)
+      n0, n1, n2, m0, m1, m2 = basis
       k = self.axis_gain_per_s
       turn = (k * (ay * bz - az * by), k * (az * bx - ax * bz), k * (ax * by - ay * bx))
-      (n0, n1, n2), (m0, m1, m2) = normal.tolist()
       error += [n0 * turn[0] + n1 * turn[1] + n2 * turn[2],
                 m0 * turn[0] + m1 * turn[1] + m2 * turn[2]]
+      normal = self._normal  # `_normal_basis(tip_axis)`, written into this step's rows
+      _PACK_NORMAL(normal, 0, *basis)
       jacobian = np.concatenate((jac_pos, normal.dot(jac_rot)))
     # Both inverses from J J^T: the damped one for the task, and one with a
     # vanishing damping for the exact null-space projector I - J+ J.
@@ -120,11 +126,16 @@ def _spd_solve(matrix, rhs):
 def _normal_basis(axis):
   """(2, 3): two orthonormal directions normal to the unit vector `axis`
   (Duff et al. 2017, "Building an orthonormal basis, revisited")."""
-  x, y, z = axis.tolist()
+  rows = _normal_rows(*axis.tolist())
+  return np.array((rows[:3], rows[3:]))
+
+
+def _normal_rows(x, y, z):
+  """`_normal_basis` of the unit vector (x, y, z), its two rows as six floats."""
   sign = 1.0 if z >= 0 else -1.0
   a = -1.0 / (sign + z)
   b = x * y * a
-  return np.array(((1.0 + sign * x * x * a, sign * b, -sign * x), (b, sign + y * y * a, -y)))
+  return 1.0 + sign * x * x * a, sign * b, -sign * x, b, sign + y * y * a, -y
 
 
 def solve(kinematics, q_init, target_pos, target_axis=None, *, rest_pose,

@@ -7,6 +7,8 @@ where its tip is within `CONTACT_M` of the sheet's surface). The ink's
 polylines and widths are the record's runs of nonzero width (`ink_runs`).
 """
 
+import struct
+
 import numpy as np
 
 from robowriter_dmc.planning import geometry
@@ -30,6 +32,8 @@ def _field_columns(widths):
 
 
 _COLUMNS, _ROW_WIDTH = _field_columns(_FIELD_WIDTHS)
+# One row as C doubles: `append` writes a step's row straight into the table's memory.
+_ROW = struct.Struct(f"{_ROW_WIDTH}d")
 
 
 class TipRecorder:
@@ -57,9 +61,11 @@ class TipRecorder:
     """Records one step: the fields above, in that order (the vectors as numpy arrays)."""
     if self._size == len(self._rows):
       self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
-    self._rows[self._size] = [time, *tip.tolist(), *target.tolist(), pen_down, move,
-                              surface_distance, *pen_axis.tolist(), *joint_pos.tolist(),
-                              *joint_vel.tolist(), ink_width, press, pen_force]
+    # The numbers as numpy would store them from a list (each as a double), without the list's
+    # conversion: the table is C-contiguous float64, a row `_ROW.size` bytes.
+    _ROW.pack_into(self._rows, self._size * _ROW.size, time, *tip.tolist(), *target.tolist(),
+                   pen_down, move, surface_distance, *pen_axis.tolist(), *joint_pos.tolist(),
+                   *joint_vel.tolist(), ink_width, press, pen_force)
     self._size += 1
 
   def __len__(self):

@@ -10,6 +10,8 @@ kinematics put the tip at the sample's joints.
 
 import numpy as np
 
+from robowriter_dmc.tasks import tools
+
 
 class PlanClock:
   """The plan's clock and its sample now, for the controller and the observations.
@@ -31,7 +33,9 @@ class PlanClock:
   """
 
   def __init__(self, plan, tool, pen_axis, step_s):
-    self._tool, self._pen_axis, self._step_s = tool, pen_axis, step_s
+    self._pen_axis, self._step_s = pen_axis, step_s
+    # A tool that never holds the clock (the kinematic ones) is not asked, every step.
+    self._holds = tool.holds if tools.may_hold(tool) else None
     self._kinematics = None
     self.plan, self.time_s, self.sample, self.move_index = plan, 0.0, None, 0
     # Before the first episode (the observations' specs are read then): at rest, nowhere.
@@ -47,7 +51,8 @@ class PlanClock:
     """Moves the clock on a control step, unless the writing tool holds it there."""
     time_s = self.time_s + self._step_s
     move_index, sample = self.plan.locate(time_s)
-    if not self._tool.holds(self.sample, sample):
+    holds = self._holds
+    if holds is None or not holds(self.sample, sample):
       self.time_s = time_s
       self._set(move_index, sample)
 

@@ -34,6 +34,11 @@ _RELEASE_S = 0.02
 _HOLD_MAX_S = 0.1
 
 
+def may_hold(tool):
+  """Whether `tool.holds` may ever keep the plan's clock where it is (`Ballpoint`'s never does)."""
+  return type(tool).holds is not Ballpoint.holds
+
+
 class Ballpoint:
   """The kinematic pen: the controller holds its tip on the surface; no contact is simulated.
 

@@ -93,6 +93,10 @@ class WritingTask(composer.Task):
                drawing=None):
     self._settings = settings
     self._axis_mode = "normal" if settings.pen == "brush" else settings.pen
+    # `_pen_axis`'s: the one axis of "vertical", else the last target's (see there).
+    self._vertical_axis = (episode.pen_axes("vertical", surface, None)
+                           if self._axis_mode == "vertical" else None)
+    self._axis_target = self._axis = None
     self._external = settings.controller == "external"
     self._timing = plan_lib.make_timing(settings.timing, **settings.timing_params)
     self._area, self._surface, self._text = area, surface, text
@@ -174,20 +178,21 @@ class WritingTask(composer.Task):
   def before_step(self, physics, action, random_state):
     action = actions.checked(action, self._action_spec)
     data = self._data
-    q = data.qpos[self._kinematics.qpos_index]
+    q = self._joint_pos.tolist()
+    # `servo.servo_targets` in plain floats, the same sums (numpy's are elementwise): it runs
+    # every step, on six numbers.
     if self._external:
-      ctrl = controller_lib.servo_targets(q, action, self._step_and_lead_s)
+      ctrl = [p + s * v for p, s, v in zip(q, self._step_and_lead, action.tolist())]
     else:
-      joint_vel = self._controller.joint_velocity(self._model, data, self._tool_sample)
-      ctrl = controller_lib.servo_targets(q, joint_vel, self._step_and_lead_s)
+      joint_vel = self._controller.joint_velocity(self._model, data, self._tool_sample).tolist()
+      ctrl = [p + s * v for p, s, v in zip(q, self._step_and_lead, joint_vel)]
       if action is not actions.ZEROS:  # the offsets a policy adds
-        ctrl += action
+        ctrl = [c + a for c, a in zip(ctrl, action.tolist())]
     data.ctrl[self._actuator_ids] = ctrl
 
   def after_step(self, physics, random_state):
     data = self._data
-    kin = self._kinematics
-    tip = data.site_xpos[self._tip_site_id]
+    tip = self._tip
     distance = float(self._placement.surface.signed_distance(tip))
     fault = self._watch.check(data, distance, tip)
     if fault is not None and fault.kind == "physics_diverged":
@@ -197,15 +202,13 @@ class WritingTask(composer.Task):
     ink_width, press, force = self._tool.touch(distance)
     clock = self._clock
     clock.advance()
-    q = data.qpos[kin.qpos_index]
-    qd = data.qvel[kin.dof_index]
+    q, qd = self._joint_pos, self._joint_vel
     over_sheet = bool(ink_width or self._prop_follows) and self._placement.on_sheet(tip)
     if not over_sheet:
       ink_width = 0.0
     # Positional: this runs every step (fields as in `ink.TipRecorder`).
     self._recorder.append(data.time, tip, clock.target_pos, clock.pen_down, clock.move_index,
-                          distance, data.site_xmat[kin.site_id, 2::3], q, qd, ink_width, press,
-                          force)
+                          distance, self._tip_axis, q, qd, ink_width, press, force)
     if fault is not None:
       self._fault, self._done = fault, True
       return
@@ -218,8 +221,7 @@ class WritingTask(composer.Task):
 
   def get_reward(self, physics):
     """1 within 1 mm of the target, a Gaussian tail beyond: 0.1 at 6 mm, 1e-4 at 15 mm."""
-    tip = self._data.site_xpos[self._tip_site_id]
-    (x, y, z), (tx, ty, tz) = tip.tolist(), self._clock.target_pos.tolist()
+    (x, y, z), (tx, ty, tz) = self._tip.tolist(), self._clock.target_pos.tolist()
     return actions.tracking_reward(math.sqrt((x - tx)**2 + (y - ty)**2 + (z - tz)**2))
 
   def should_terminate_episode(self, physics):
@@ -462,6 +464,7 @@ class WritingTask(composer.Task):
     self._kinematics = pen_kinematics.PenKinematics(physics, self._arm.joints, self._pen.tip_site)
     self._actuator_ids = pen_kinematics.as_slice(physics.bind(self._arm.actuators).element_id)
     self._step_and_lead_s = CONTROL_TIMESTEP_S + self._arm.servo_velocity_lead_s(physics)
+    self._step_and_lead = self._step_and_lead_s.tolist()
     self._controller = controller_lib.BuiltinController(
         self._kinematics, self._ik, self._pen_axis, self._step_and_lead_s,
         self._arm.servo_stiffness(physics), CONTROL_TIMESTEP_S)
@@ -514,8 +517,21 @@ class WritingTask(composer.Task):
         lift_m=LIFT_M, clock_s=CONTROL_TIMESTEP_S))
 
   def _pen_axis(self, target):
-    """The pen axis wanted at a target: down, or into the surface along its normal."""
-    return episode.pen_axes(self._axis_mode, self._surface, target)
+    """The pen axis wanted at a target: down, or into the surface along its normal.
+
+    It runs twice a step, for the plan's clock and for the controller, most
+    often on the same target: "vertical" has one axis for every target (the
+    array `episode.pen_axes` gives each time), and otherwise the last answer
+    is kept for a target that cannot change (the plan's read-only rows).
+    """
+    if self._vertical_axis is not None:
+      return self._vertical_axis
+    if target is self._axis_target:
+      return self._axis
+    axis = episode.pen_axes(self._axis_mode, self._surface, target)
+    if not target.flags.writeable:
+      self._axis_target, self._axis = target, axis
+    return axis
 
   def _make_observables(self):
     self._observations = _Observations(

@@ -41,3 +41,26 @@ def test_recorder_grows_and_returns_copies():
   assert recorder.arrays()["tip"][-1, 0] == 4999
   recorder.clear()
   assert len(recorder) == 0
+
+
+def test_recorder_stores_each_field_as_numpy_would_from_a_list():
+  """`append` writes a row's doubles straight into the table: the numbers a list would give."""
+  recorder = ink.TipRecorder()
+  rng = np.random.default_rng(0)
+  rows = []
+  for k in range(50):
+    tip, target, axis = rng.normal(size=3), rng.normal(size=3), rng.normal(size=(3, 3))[:, 1]
+    joint_pos, joint_vel = rng.normal(size=6), rng.normal(size=6)
+    fields = (k * 0.002, tip, target, bool(k % 2), k // 7, float(rng.normal()), axis,
+              joint_pos, joint_vel, np.float64(rng.uniform()), -0.0, np.float32(0.1))
+    recorder.append(*fields)
+    rows.append([fields[0], *tip, *target, fields[3], fields[4], fields[5], *axis, *joint_pos,
+                 *joint_vel, *fields[9:]])
+  table = np.array(rows, dtype=float)
+  stored = recorder.arrays()
+  start = 0
+  for key, value in stored.items():
+    width = 1 if value.ndim == 1 else value.shape[1]
+    expected = table[:, start] if value.ndim == 1 else table[:, start:start + width]
+    assert value.tobytes() == np.ascontiguousarray(expected).tobytes(), key
+    start += width
