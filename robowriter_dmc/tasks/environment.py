@@ -1,19 +1,23 @@
 """The writing tasks' `composer.Environment`: the suite's `flat_observation`, and a quicker step.
 
 Two differences from `composer.Environment`, neither of which changes what a
-step computes:
+step computes or observes:
 
 - `flat_observation=True` gives one flat float64 vector under
   `control.FLAT_OBSERVATION_KEY` (the observations in their names'
   alphabetical order), as `dm_control.suite` environments do, so
-  `environment_kwargs=dict(flat_observation=True)` works the suite's way.
-- Composer's observation updater plans each observable's updates ahead and
-  drops the ones nobody reads. With one physics step per control step (ours:
-  both 2 ms) it takes that general path for every plain observable, which
-  costs more than the physics and the controller together. The base class,
-  `dm_control_compat.QuickObservationEnvironment`, takes the short path
-  composer already has for plain observables whenever it gives the same
-  schedule, which here is always.
+  `environment_kwargs=dict(flat_observation=True)` works the suite's way
+  (a `FlatWritingEnvironment`, which flattens each timestep).
+- Composer's step, with one physics step per control step (ours: both
+  2 ms), spent more on its observation bookkeeping than on the controller:
+  each plain observable's updates scheduled, buffered and copied twice,
+  the physics' check around each step made with numpy, a loop of substeps
+  and their empty hooks. The base class,
+  `dm_control_compat.QuickObservationEnvironment`, makes the same calls in
+  the same order without them: its updater reads the task's observations
+  at once (`writing._Observations.read`), when composer's would read each,
+  and the check compares MuJoCo's warning counters as bytes
+  (docs/motion.md, "env.step, the runner and MuJoCo's own step").
 """
 
 import collections
