@@ -117,8 +117,9 @@ def label_area(surface, pen_mode):
     if band is None:
       raise ValueError(f"the bottle lies outside {surface_prop.REACH_WORDS}")
   u_min, v_min, u_max, v_max = band
-  # A mug's layout plane stands upright, far from the base: no base distance to keep there.
-  base = 0.0 if surface.axis == "z" else layout_lib.WritingArea.min_base_distance_m
+  # A layout plane not seen from above (a mug's, upright) lies far from the base: no base
+  # distance to keep there.
+  base = layout_lib.WritingArea.min_base_distance_m if surface.projection.is_down else 0.0
   return layout_lib.WritingArea(x_min_m=u_min, y_min_m=v_min, x_max_m=u_max, y_max_m=v_max,
                                 margin_m=_MARGIN_M, min_base_distance_m=base)
 

@@ -124,7 +124,8 @@ def label_area(surface, pen_mode):
   u_min, v_min, u_max, v_max = band
   return layout_lib.WritingArea(x_min_m=u_min, y_min_m=v_min, x_max_m=u_max, y_max_m=v_max,
                                 margin_m=_MARGIN_M,
-                                min_base_distance_m=layout_lib.WritingArea.min_base_distance_m)
+                                min_base_distance_m=layout_lib.WritingArea.min_base_distance_m
+                                if surface.projection.is_down else 0.0)
 
 
 # From a frame with the cylinder's axis along z and the trough's bottom along +y to the world's:

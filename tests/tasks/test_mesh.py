@@ -193,8 +193,8 @@ def test_bad_meshes_and_options_are_a_value_error_before_anything_runs(kwargs, w
 @pytest.mark.parametrize("kwargs", [dict(mesh=_PANEL), dict(project_along=(0, 1, 0)),
                                     dict(mesh_scale=2.0)])
 def test_a_meshs_options_on_another_surface_are_a_value_error(kwargs):
-  with pytest.raises(ValueError, match="an option of the mesh surface"):
-    robowriter_dmc.load("plane_text", task_kwargs=dict(text="Hi", surface="cylinder", **kwargs))
+  with pytest.raises(ValueError, match="an option of the .*mesh surface"):
+    robowriter_dmc.load("plane_text", task_kwargs=dict(text="Hi", surface="sphere", **kwargs))
 
 
 def test_a_bundle_pictures_the_label_first_where_it_is_written_level():
