@@ -29,7 +29,8 @@ the surface's inward normal where it inked (for the vertical pen, how steep
 the surface is under the ink). A case the task refuses to load is reported
 with its `ValueError`, not run. The real-time factor is over `plane_text`'s
 with the same text in the same mode (kinematic or contact), measured in the
-same run: each the best of `--rounds` episodes, the reference's run right
+same run, over CPU time (this thread's: other jobs on the machine do not
+count): each the best of `--rounds` episodes, the reference's run right
 before each of the case's (the first episode gives the figures).
 The second table splits the line error by the slope under the tool.
 """
@@ -39,6 +40,7 @@ import math
 import os
 import platform
 import tempfile
+import time
 
 # One core, one BLAS thread: the real-time factor is a single core's.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -178,11 +180,19 @@ def _row(task_name, kwargs, pictures=None):
   return row, env
 
 
+def _cpu_s(env):
+  """One episode's CPU time, s: this thread's alone, so the other jobs on a shared machine,
+  which its wall time counts, do not enter the ratios."""
+  start = time.thread_time()
+  runner.run_episode(env)
+  return time.thread_time() - start
+
+
 def _time(rows_envs, references, rounds):
   """Each row's real-time factor, and over plane_text's in its mode, each the best of `rounds`.
 
-  The reference's episode runs right before each of the row's: over a bench of minutes the
-  machine's load changes, and a ratio of runs far apart would measure that.
+  The real-time factor is over CPU time (`_cpu_s`); the reference's episode runs right before
+  each of the row's.
   """
   for row, env in rows_envs:
     if env is None:
@@ -190,14 +200,14 @@ def _time(rows_envs, references, rounds):
     reference_row, reference_env = references[row["timed_as"]]
     best_row = best_reference = math.inf
     for _ in range(rounds):
-      best_reference = min(best_reference, runner.run_episode(reference_env).wall_s)
-      best_row = min(best_row, runner.run_episode(env).wall_s)
+      best_reference = min(best_reference, _cpu_s(reference_env))
+      best_row = min(best_row, _cpu_s(env))
     row["real_time_factor"] = row["simulated_time_s"] / best_row
     row["over_plane"] = row["real_time_factor"] / (
         reference_row["simulated_time_s"] / best_reference)
   for row, env in references.values():
     row["real_time_factor"] = row["simulated_time_s"] / min(
-        runner.run_episode(env).wall_s for _ in range(rounds))
+        _cpu_s(env) for _ in range(rounds))
 
 
 def main():
