@@ -13,13 +13,13 @@ from robowriter_dmc import options
 from robowriter_dmc import runner
 from robowriter_dmc.control import policies
 from robowriter_dmc.grading import bundle
-from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
 from robowriter_dmc.planning import layout
 from robowriter_dmc.planning import surfaces
 from robowriter_dmc.planning.surfaces import shapes
 from robowriter_dmc.rendering import render
 from robowriter_dmc.tasks import ink as ink_lib
+from tests import written
 
 _TEXT = "Hi 42"
 _FOLDER = tempfile.mkdtemp(prefix="robowriter-test-meshes-")
@@ -52,11 +52,7 @@ def _episode(shape, controller, pen):
                                                     ("vase", "builtin", "normal")])
 def test_the_ink_follows_the_plan_on_the_mesh_and_every_check_passes(shape, controller, pen):
   env, run, figures = _written(shape, controller, pen)
-  assert run.terminated and run.fault is None
-  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
-  assert all(c.passed for c in grade), [c for c in grade if not c.passed]
-  assert figures.pen_down_line_error_rms_mm < 0.3 and figures.pen_down_line_error_max_mm < 1.0
-  assert figures.pen_down_surface_error_max_mm < 0.5 and figures.ink_coverage >= 0.99
+  written.assert_written_as_text(env, run, figures)
   surface = env.task.surface
   assert isinstance(surface, surfaces.MeshSurface)
   ink = np.concatenate(env.task.ink_polylines())
