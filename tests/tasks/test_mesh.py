@@ -1,6 +1,5 @@
 """Text on any triangle mesh (surface="mesh"): a car's panel from above, a vase from the arm."""
 
-import functools
 import os
 import tempfile
 
@@ -11,9 +10,7 @@ import trimesh
 import robowriter_dmc
 from robowriter_dmc import options
 from robowriter_dmc import runner
-from robowriter_dmc.control import policies
 from robowriter_dmc.grading import bundle
-from robowriter_dmc.grading import report
 from robowriter_dmc.planning import layout
 from robowriter_dmc.planning import surfaces
 from robowriter_dmc.planning.surfaces import shapes
@@ -31,16 +28,7 @@ _SHAPES = {"panel": dict(mesh=_PANEL), "vase": dict(mesh=_VASE, project_along=(0
 
 def _written(shape="panel", controller="builtin", pen="vertical"):
   """One episode on the panel or the vase, and its figures (each run once)."""
-  return _episode(shape, controller, pen)
-
-
-@functools.lru_cache(maxsize=None)
-def _episode(shape, controller, pen):
-  pen_kwargs = dict(contact=True) if pen == "contact" else dict(pen=pen)
-  env = robowriter_dmc.load("plane_text", task_kwargs=dict(
-      surface="mesh", text=_TEXT, controller=controller, **_SHAPES[shape], **pen_kwargs))
-  run = runner.run_episode(env, policies.builtin(env) if controller == "external" else None)
-  return env, run, report.evaluate(env.task, wall_time_s=run.wall_s)
+  return written.episode(controller, pen, surface="mesh", text=_TEXT, **_SHAPES[shape])
 
 
 @pytest.mark.parametrize("shape, controller, pen", [("panel", "builtin", "vertical"),

@@ -1,17 +1,13 @@
 """Text inside a trough lying on the desk (surface="cylinder", convex=False): the inside of a
 cylinder, written from above on its far wall."""
 
-import functools
 
 import numpy as np
 import pytest
 
 import robowriter_dmc
-from robowriter_dmc import runner
-from robowriter_dmc.control import policies
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import trough
-from robowriter_dmc.grading import report
 from robowriter_dmc.planning import surfaces
 from robowriter_dmc.rendering import render
 from robowriter_dmc.tasks import ink as ink_lib
@@ -20,15 +16,10 @@ from tests import written
 _TEXT = "Hi 42"
 
 
-@functools.lru_cache(maxsize=None)
 def _written(controller="builtin", pen="vertical", axis="x"):
   """One episode inside the default trough, and its figures."""
-  pen_kwargs = dict(contact=True) if pen == "contact" else dict(pen=pen)
-  env = robowriter_dmc.load("plane_text", task_kwargs=dict(
-      surface="cylinder", convex=False, text=_TEXT, controller=controller, axis=axis,
-      **pen_kwargs))
-  run = runner.run_episode(env, policies.builtin(env) if controller == "external" else None)
-  return env, run, report.evaluate(env.task, wall_time_s=run.wall_s)
+  return written.episode(controller, pen, surface="cylinder", convex=False, text=_TEXT,
+                         axis=axis)
 
 
 @pytest.mark.parametrize("controller, pen, axis", [("builtin", "vertical", "x"),
