@@ -9,7 +9,7 @@ factories that hand `tasks.writing.WritingTask` its parts: the arena, the
 arm, the writing tool (a pen or a brush on the flange, and how it meets the
 surface), and the prop that carries the written surface (a desk with its
 sheet, or a spherical cap). What each task takes is `options.OPTIONS`: a
-task's keyword arguments are checked there into one `options.TaskSettings`
+task's keyword arguments are checked there into one `settings.TaskSettings`
 before anything is built.
 """
 
@@ -22,6 +22,7 @@ from dm_control.utils import containers
 from robowriter_dmc import checked
 from robowriter_dmc import dm_control_compat
 from robowriter_dmc import options
+from robowriter_dmc import settings as settings_lib
 from robowriter_dmc.entities import arena as arena_lib
 from robowriter_dmc.entities import bottle
 from robowriter_dmc.entities import mesh_prop
@@ -165,17 +166,24 @@ def _sphere_cap(settings):
                   offset_lib.SPHERE_JITTER, area)
 
 
+def _projection(settings):
+  """The `surfaces.Projection` along `project_along`, or None for the surface's own."""
+  return surfaces.Projection(settings.project_along) if settings.project_along else None
+
+
 def _bottle(settings):
   """The cylinder lying on the desk at the writing area's centre (or a mug standing beyond it),
   and its label's area; its inside (convex=False), a trough lying there."""
-  if settings.contact and settings.axis == "z":
-    raise ValueError("contact=True on a standing mug (axis='z') is not built yet: the sprung "
-                     "nib held level does not hold its force there; contact works on a bottle "
-                     "lying down (axis 'x' or 'y'), or the mug is written kinematically")
+  if settings.contact and settings.axis == "z" and settings.pen == "normal":
+    raise ValueError("contact=True with pen='normal' on a standing mug (axis='z') is not built "
+                     "yet: the nib drags 1.8 mm on the hops (pen_lifted_on_travel); the level "
+                     "pen (pen='vertical') holds its force there, or the mug is written "
+                     "kinematically")
   entity = bottle if settings.convex else trough
   surface = entity.resting_on(_WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
                               radius_m=settings.radius_m, axis=settings.axis,
-                              length_m=settings.length_m, position=settings.position)
+                              length_m=settings.length_m, position=settings.position,
+                              projection=_projection(settings))
   area = entity.label_area(surface, settings.pen)
   prop = (bottle.Bottle if settings.convex else trough.Trough)(
       surface, bottle.label_bounds(area), _WRITE_HEIGHT_M, contact=settings.contact)
@@ -185,8 +193,7 @@ def _bottle(settings):
 def _mesh(settings):
   """The mesh standing on the desk under the writing area's centre (or beyond it, written
   level), and its label's area: the largest part of it the pen can write."""
-  projection = (surfaces.Projection(settings.project_along) if settings.project_along else
-                surfaces.DOWN)
+  projection = _projection(settings) or surfaces.DOWN
   surface = mesh_prop.resting_on(settings.mesh, _WRITE_HEIGHT_M, layout_lib.WritingArea().centre,
                                  scale=settings.mesh_scale, yaw_rad=settings.mesh_yaw_rad,
                                  position=settings.position, projection=projection)
@@ -208,7 +215,7 @@ def _writing(task_name, content_of, random, time_limit, environment_kwargs, task
   """A task's environment: its options checked, its parts made and handed to the task."""
   random = checked.seed(random)
   environment_kwargs = _checked_environment_kwargs(environment_kwargs)
-  settings = options.check(task_name, _tags(task_name), task_options)
+  settings = settings_lib.check(task_name, _tags(task_name), task_options)
   surface = _SURFACE_PARTS[settings.surface](settings)
   area = surface.area
   text, drawing = content_of(settings, area)

@@ -9,6 +9,7 @@ import robowriter_dmc
 from robowriter_dmc import checked
 from robowriter_dmc import cli
 from robowriter_dmc import options
+from robowriter_dmc import settings
 from robowriter_dmc import suite
 from robowriter_dmc.grading import roster
 
@@ -18,7 +19,7 @@ _WORDS = {options.FLAG: None, options.NUMBER: "0.03", options.TEXT: "Hi", option
 
 
 def test_every_option_fills_one_settings_field_and_every_field_has_its_option():
-  fields = {f.name for f in dataclasses.fields(options.TaskSettings)} - {"timing_params"}
+  fields = {f.name for f in dataclasses.fields(settings.TaskSettings)} - {"timing_params"}
   named = [o.field or o.name for o in options.OPTIONS if not o.timing]
   assert sorted(named) == sorted(fields)
 
@@ -49,7 +50,7 @@ def test_a_task_is_checked_into_the_tables_defaults(task_name):
                                               ("plane_text", "name"), ("plane_name", "text")])
 def test_an_option_of_other_tasks_names_the_tasks_that_take_it(task_name, option):
   with pytest.raises(ValueError) as error:
-    options.check(task_name, tuple(task_name.split("_")), {option: None})
+    settings.check(task_name, tuple(task_name.split("_")), {option: None})
   message = str(error.value)
   assert f"unknown task_kwargs ['{option}'] for {task_name}" in message
   assert f"{option} ({'/'.join(options.BY_NAME[option].tasks)} tasks)" in message
@@ -109,6 +110,17 @@ def test_every_option_is_a_roster_column_and_a_cell_runs_as_its_flag(tmp_path):
   assert _parsed(row.run_arguments()) == {
       o.name: str(tmp_path / c) if o.names_a_file else o.from_text(c)
       for o, c in zip(columns, cells)}
+
+
+def test_a_flag_says_false_too_on_the_command_line_and_in_a_roster(tmp_path):
+  # A cylinder is written outside by default: its inside takes --no-convex, and a roster's
+  # "no" must reach the task as False, not be left to that default.
+  assert _parsed(["--no-convex"]) == {"convex": False}
+  assert _parsed(["--convex"]) == {"convex": True}
+  path = tmp_path / "class.csv"
+  path.write_text("id,task,surface,convex,wrap\nana,plane_text,cylinder,no,yes\n")
+  (row,) = roster.read(str(path))
+  assert _parsed(row.run_arguments()) == {"surface": "cylinder", "convex": False, "wrap": True}
 
 
 def test_a_bad_cell_makes_its_row_bad_in_the_options_words(tmp_path):

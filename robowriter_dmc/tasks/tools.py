@@ -33,9 +33,17 @@ from robowriter_dmc.tasks import ink as ink_lib
 # fast, m and m/s.
 _LANDING_M = 0.002
 _LANDING_MPS = 0.1
+# The least share of the normal force taken along the pen: cos 60 degrees, the steepest a
+# surface is written at under a pen (`projection.MAX_STEEPNESS_DEG`).
+_MIN_ALONG = 0.5
 # The longest a stroke waits for the nib to touch (a seek of the largest
 # correction, 15 mm at 0.25 m/s, takes 60 ms), s.
 _HOLD_MAX_S = 0.1
+
+
+def may_hold(tool):
+  """Whether `tool.holds` may ever keep the plan's clock where it is (`Ballpoint`'s never does)."""
+  return type(tool).holds is not Ballpoint.holds
 
 
 class Ballpoint:
@@ -202,7 +210,7 @@ class SprungNib(Ballpoint):
     self._nib_qpos = int(physics.bind(self.pen.nib_joint).qposadr)
 
   def reset(self, surface):
-    del surface
+    self._surface = surface  # its normal weighs the force along the pen
     self._force.reset()
     self.force_n = self._travel_m = 0.0
     self._held_s = 0.0  # how long the plan's clock has waited for the nib to touch
@@ -234,15 +242,19 @@ class SprungNib(Ballpoint):
     tick = int(round(time_s / self._step_s))
     if sample.tip_pos is None or tick >= len(self._weight):
       return sample
+    axis = self._pen_axis(sample.tip_pos)
+    # The share of the normal force the spring carries along the pen (cos of the pen against
+    # the normal; 1 along it): the controller holds the force along the pen it presses with.
+    (nx, ny, nz), (ax, ay, az) = self._surface.normal_at(sample.tip_pos).tolist(), axis.tolist()
+    along = max(-(nx * ax + ny * ay + nz * az), _MIN_ALONG)  # plain floats: this runs every step
     # Held before a stroke, the force controller writes already: it seeks the surface.
     depth = self._force.depth(self.force_n, sample.pen_down or self._held_s > 0.0,
-                              spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m)
+                              spring_n=pen_lib.NIB_STIFFNESS_NPM * self._travel_m, along=along)
     # The spring's share and the surface's correction: a 10 mm correction faded over 10 mm
     # doubled the lift's speed.
     offset = depth * self._weight[tick]
     if offset == 0.0:
       return sample
-    axis = self._pen_axis(sample.tip_pos)
     return plan_lib.PlanSample(pen_down=sample.pen_down,
                                tip_pos=sample.tip_pos + offset * axis,
                                tip_vel=sample.tip_vel, joint_acc=sample.joint_acc)

@@ -1,6 +1,5 @@
 """Text on any triangle mesh (surface="mesh"): a car's panel from above, a vase from the arm."""
 
-import functools
 import os
 import tempfile
 
@@ -11,15 +10,13 @@ import trimesh
 import robowriter_dmc
 from robowriter_dmc import options
 from robowriter_dmc import runner
-from robowriter_dmc.control import policies
 from robowriter_dmc.grading import bundle
-from robowriter_dmc.grading import checks
-from robowriter_dmc.grading import report
 from robowriter_dmc.planning import layout
 from robowriter_dmc.planning import surfaces
 from robowriter_dmc.planning.surfaces import shapes
 from robowriter_dmc.rendering import render
 from robowriter_dmc.tasks import ink as ink_lib
+from tests import written
 
 _TEXT = "Hi 42"
 _FOLDER = tempfile.mkdtemp(prefix="robowriter-test-meshes-")
@@ -31,16 +28,7 @@ _SHAPES = {"panel": dict(mesh=_PANEL), "vase": dict(mesh=_VASE, project_along=(0
 
 def _written(shape="panel", controller="builtin", pen="vertical"):
   """One episode on the panel or the vase, and its figures (each run once)."""
-  return _episode(shape, controller, pen)
-
-
-@functools.lru_cache(maxsize=None)
-def _episode(shape, controller, pen):
-  pen_kwargs = dict(contact=True) if pen == "contact" else dict(pen=pen)
-  env = robowriter_dmc.load("plane_text", task_kwargs=dict(
-      surface="mesh", text=_TEXT, controller=controller, **_SHAPES[shape], **pen_kwargs))
-  run = runner.run_episode(env, policies.builtin(env) if controller == "external" else None)
-  return env, run, report.evaluate(env.task, wall_time_s=run.wall_s)
+  return written.episode(controller, pen, surface="mesh", text=_TEXT, **_SHAPES[shape])
 
 
 @pytest.mark.parametrize("shape, controller, pen", [("panel", "builtin", "vertical"),
@@ -48,14 +36,11 @@ def _episode(shape, controller, pen):
                                                     ("panel", "builtin", "normal"),
                                                     ("panel", "builtin", "contact"),
                                                     ("vase", "builtin", "vertical"),
-                                                    ("vase", "external", "vertical")])
+                                                    ("vase", "external", "vertical"),
+                                                    ("vase", "builtin", "normal")])
 def test_the_ink_follows_the_plan_on_the_mesh_and_every_check_passes(shape, controller, pen):
   env, run, figures = _written(shape, controller, pen)
-  assert run.terminated and run.fault is None
-  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
-  assert all(c.passed for c in grade), [c for c in grade if not c.passed]
-  assert figures.pen_down_line_error_rms_mm < 0.3 and figures.pen_down_line_error_max_mm < 1.0
-  assert figures.pen_down_surface_error_max_mm < 0.5 and figures.ink_coverage >= 0.99
+  written.assert_written_as_text(env, run, figures)
   surface = env.task.surface
   assert isinstance(surface, surfaces.MeshSurface)
   ink = np.concatenate(env.task.ink_polylines())
@@ -192,8 +177,8 @@ def test_bad_meshes_and_options_are_a_value_error_before_anything_runs(kwargs, w
 @pytest.mark.parametrize("kwargs", [dict(mesh=_PANEL), dict(project_along=(0, 1, 0)),
                                     dict(mesh_scale=2.0)])
 def test_a_meshs_options_on_another_surface_are_a_value_error(kwargs):
-  with pytest.raises(ValueError, match="an option of the mesh surface"):
-    robowriter_dmc.load("plane_text", task_kwargs=dict(text="Hi", surface="cylinder", **kwargs))
+  with pytest.raises(ValueError, match="an option of the .*mesh surface"):
+    robowriter_dmc.load("plane_text", task_kwargs=dict(text="Hi", surface="sphere", **kwargs))
 
 
 def test_a_bundle_pictures_the_label_first_where_it_is_written_level():

@@ -1,34 +1,25 @@
 """Text inside a trough lying on the desk (surface="cylinder", convex=False): the inside of a
 cylinder, written from above on its far wall."""
 
-import functools
 
 import numpy as np
 import pytest
 
 import robowriter_dmc
-from robowriter_dmc import runner
-from robowriter_dmc.control import policies
 from robowriter_dmc.entities import pen as pen_lib
 from robowriter_dmc.entities import trough
-from robowriter_dmc.grading import checks
-from robowriter_dmc.grading import report
 from robowriter_dmc.planning import surfaces
 from robowriter_dmc.rendering import render
 from robowriter_dmc.tasks import ink as ink_lib
+from tests import written
 
 _TEXT = "Hi 42"
 
 
-@functools.lru_cache(maxsize=None)
 def _written(controller="builtin", pen="vertical", axis="x"):
   """One episode inside the default trough, and its figures."""
-  pen_kwargs = dict(contact=True) if pen == "contact" else dict(pen=pen)
-  env = robowriter_dmc.load("plane_text", task_kwargs=dict(
-      surface="cylinder", convex=False, text=_TEXT, controller=controller, axis=axis,
-      **pen_kwargs))
-  run = runner.run_episode(env, policies.builtin(env) if controller == "external" else None)
-  return env, run, report.evaluate(env.task, wall_time_s=run.wall_s)
+  return written.episode(controller, pen, surface="cylinder", convex=False, text=_TEXT,
+                         axis=axis)
 
 
 @pytest.mark.parametrize("controller, pen, axis", [("builtin", "vertical", "x"),
@@ -38,11 +29,7 @@ def _written(controller="builtin", pen="vertical", axis="x"):
 def test_the_ink_follows_the_plan_inside_the_trough_and_every_check_passes(controller, pen,
                                                                           axis):
   env, run, figures = _written(controller, pen, axis)
-  assert run.terminated and run.fault is None
-  grade = checks.check_episode(env.task, "plane_text", run.terminated, figures=figures)
-  assert all(c.passed for c in grade), [c for c in grade if not c.passed]
-  assert figures.pen_down_line_error_rms_mm < 0.3 and figures.pen_down_line_error_max_mm < 1.0
-  assert figures.pen_down_surface_error_max_mm < 0.5 and figures.ink_coverage >= 0.99
+  written.assert_written_as_text(env, run, figures)
   surface = env.task.surface
   assert isinstance(surface, surfaces.Cylinder) and not surface.convex
   ink = np.concatenate(env.task.ink_polylines())

@@ -32,6 +32,9 @@ MAX_MESH_FACES = 200_000
 _FORMATS = ("stl", "obj", "ply")
 # Faces meeting at more than this are a crease the normals do not smooth across.
 _CREASE_DEG = 40.0
+# Beyond this outside the mesh's bounding box the per-step distance is the box's, m: far
+# farther than the 1 cm a contact patch reaches (`contact_patch.HALF_M`) or the pen may go in.
+FAR_M = 0.02
 
 
 def load_mesh(path):
@@ -253,22 +256,55 @@ class MeshSurface:
   def normal(self, points):
     """(N, 3) smoothed unit normals at (N, 3) points on the surface, pointing to the pen's side.
 
-    Each is the normal at the point's closest point on the mesh.
+    Each is the normal at the point's closest point on the mesh (off the surface the pen's
+    axis follows `normal_under` instead).
     """
     closest, _, faces = self._closest(points)
     return self.smoothed_normals(faces, closest)
+
+  def normal_under(self, points):
+    """(N, 3) smoothed unit normals where the rays through (N, 3) points meet the mesh.
+
+    The pen's axis (`episode.pen_axes`): on the surface `normal`, and off it the normal under
+    the point along the projection, the same all along a lift (along the ray) and as smooth
+    across a hop as the surface under it. The closest point's normal is neither, off a faceted
+    mesh: 5 cm out (a hop's height) the closest point keeps to an edge or a vertex over the
+    wedge of space nearest it, then sweeps across a face (0, then 15 rad/m, along a hop over
+    the vase), and the field's foot, the per-step form of it, turns another way. Where a ray
+    meets no face turned to the pen, `normal`'s.
+    """
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    _, normals, faces = self.hits(self.projection.to_layout(points)[:, :2])
+    missed = faces < 0
+    if np.any(missed):
+      normals[missed] = self.normal(points[missed])
+    return normals
+
+  def normal_under_at(self, point):
+    """(3,) `normal_under` at one (3,) point, from the per-step field (exact off it)."""
+    normal = self.field.normal_under(point)
+    return self.normal_under(point[None])[0] if normal is None else normal
 
   def signed_distance(self, points):
     """(N,) metres from the mesh of (N, 3) points, positive on the pen's side.
 
     The exact distance to the faces (trimesh's closest point), signed by the
     smoothed normal there. A float for one (3,) point, from the per-step field
-    (`field.py`: its bound there), exact outside the field.
+    (`field.py`: its bound there); outside the field, exact within
+    `FAR_M` of the mesh's bounding box, and beyond it the distance to the box:
+    a lower bound, positive (nothing there is in the material), for the arm's
+    approach and return, which trimesh's query (4 ms) made 15 times slower
+    than the plane's.
     """
     points = np.asarray(points, dtype=float)
     if points.ndim == 1:
       distance = self.field.signed_distance(points)
-      return float(self.signed_distance(points[None])[0]) if distance is None else distance
+      if distance is not None:
+        return distance
+      low, high = self._box
+      gap = math.sqrt(sum(max(lo - p, 0.0, p - hi)**2
+                          for lo, p, hi in zip(low, points.tolist(), high)))
+      return gap if gap > FAR_M else float(self.signed_distance(points[None])[0])
     closest, distance, faces = self._closest(points)
     side = np.sign(((points - closest) * self.smoothed_normals(faces, closest)).sum(axis=1))
     return side * distance
@@ -290,6 +326,11 @@ class MeshSurface:
   def steepness_rad(self, points):
     """(N,) angles, radians, between the smoothed normal at (N, 3) points and the approach."""
     return self.projection.steepness_rad(self.normal(points))
+
+  @functools.cached_property
+  def _box(self):
+    """The mesh's bounding box, as two (3,) lists of floats (the per-step case's)."""
+    return tuple(self.mesh.bounds.tolist())
 
   @functools.cached_property
   def footprint(self):
