@@ -8,12 +8,15 @@ Chinese models) reads it.
 
 Tesseract's reading of centre-line writing changes with the picture's scale
 (a 5 read as an S at one size, right at the next), so `read_ink` reads the
-ink at several scales and takes the reading most of them agree on.
+ink at several scales and takes the reading they agree on, each scale's vote
+weighted by Tesseract's own confidence in what it read.
 """
 
 import collections
+import os
 import shutil
 import subprocess
+import tempfile
 
 from matplotlib import collections as collections_lib
 from matplotlib import figure as figure_lib
@@ -84,21 +87,44 @@ def read(image, languages=_LANGUAGES, page_segmentation=6):
   Raises:
     RuntimeError: if Tesseract is not installed or fails.
   """
+  return _read_with_confidence(image, languages, page_segmentation)[0]
+
+
+def _read_with_confidence(image, languages=_LANGUAGES, page_segmentation=6):
+  """(the text Tesseract reads, its mean confidence over the words read, 0-100).
+
+  One run writes both: the text as `tesseract` prints it, and its table of
+  words with their confidences.
+  """
   import imageio.v3 as iio
   if not available():
     raise RuntimeError("reading the ink needs Tesseract: apt-get install tesseract-ocr "
                        "tesseract-ocr-eng tesseract-ocr-chi-sim (or make setup)")
   encoded = iio.imwrite("<bytes>", np.asarray(image), extension=".png")
-  result = subprocess.run(["tesseract", "stdin", "stdout", "-l", languages, "--psm",
-                           str(page_segmentation)], input=encoded, capture_output=True,
-                          check=False)
-  if result.returncode != 0:
-    raise RuntimeError(f"tesseract failed: {result.stderr.decode(errors='replace').strip()}")
-  return result.stdout.decode("utf-8").strip()
+  with tempfile.TemporaryDirectory() as folder:
+    base = os.path.join(folder, "read")
+    result = subprocess.run(["tesseract", "stdin", base, "-l", languages, "--psm",
+                             str(page_segmentation), "txt", "tsv"], input=encoded,
+                            capture_output=True, check=False)
+    if result.returncode != 0:
+      raise RuntimeError(f"tesseract failed: {result.stderr.decode(errors='replace').strip()}")
+    with open(base + ".txt", encoding="utf-8") as text_file:
+      text = text_file.read().strip()
+    with open(base + ".tsv", encoding="utf-8") as table_file:
+      rows = [line.split("\t") for line in table_file.read().splitlines()[1:]]
+  # A word's row has its text in the last column and a confidence of 0-100 (-1: not a word).
+  confidences = [float(row[10]) for row in rows
+                 if len(row) == 12 and row[11].strip() and float(row[10]) >= 0]
+  return text, (float(np.mean(confidences)) if confidences else 0.0)
 
 
 def read_ink(polylines, cap_height_m, languages=_LANGUAGES, widths=None):
-  """What Tesseract reads in the ink: the reading most scales agree on.
+  """What Tesseract reads in the ink: the reading the scales agree on, weighted by confidence.
+
+  Each scale's reading counts with Tesseract's mean confidence in its words:
+  where it cannot read a glyph at a scale (Chinese at capitals 52 pixels and
+  taller, for one) it reads something else at each, with little confidence,
+  and those cannot outvote a reading it makes, confidently, at fewer scales.
 
   Args:
     polylines: inked polylines, (N, 3) or (N, 2) arrays, metres.
@@ -109,10 +135,13 @@ def read_ink(polylines, cap_height_m, languages=_LANGUAGES, widths=None):
   Returns:
     The text read, with its lines joined by "\n".
   """
-  readings = [read(ink_image(polylines, cap_height_m, scale, widths), languages)
-              for scale in _VOTING_SCALES]
+  votes = collections.defaultdict(float)  # reading -> its confidence summed over the scales
+  for scale in _VOTING_SCALES:
+    text, confidence = _read_with_confidence(
+        ink_image(polylines, cap_height_m, scale, widths), languages)
+    votes[text] += confidence
   # Ties go to the reading seen first, at the smaller scale.
-  return collections.Counter(readings).most_common(1)[0][0]
+  return max(votes, key=votes.get)
 
 
 def edit_distance(a, b):
