@@ -34,6 +34,7 @@ import numpy as np
 
 from robowriter_dmc.planning import geometry
 from robowriter_dmc.planning import lookahead
+from robowriter_dmc.planning.surfaces import projection
 
 _CLOCK_S = 0.002  # the controller's 500 Hz, as the look-ahead's laws
 
@@ -137,9 +138,19 @@ class RecordedTiming(lookahead.BlendedTiming):
     """
     if not pen_down or stroke is None or stroke.time_s is None:
       return super().moves(pieces, pen_down, step_m, surface)
-    path = np.concatenate([pieces[0], *[p[1:] for p in pieces[1:]]])
+    joined = np.concatenate([pieces[0], *[p[1:] for p in pieces[1:]]])
     vertex_arc = np.concatenate([[0.0], np.cumsum([geometry.polyline_length(p)
                                                    for p in pieces])])
+    # The look-ahead's light smoothing of the path (0.5 mm) rounds the tablet's corners: at an
+    # unrounded one the pen's velocity turned within a tick, however slow the writer was there,
+    # and the elbow took 50 rad/s^2. Each vertex keeps its time, at its place along the
+    # smoothed path (corners cut shorten the arc a little).
+    path = geometry.smooth(joined, self.path_smoothing_m, step_m)
+    resampled = geometry.resample(joined, step_m)  # what `smooth` convolves, point by point
+    vertex_arc = np.interp(vertex_arc, geometry.cumulative_length(resampled),
+                           geometry.cumulative_length(path))
+    if surface is not None:
+      path = surface.project(projection.layout_points(surface, path))
     caps = np.full(len(path), self.pen_speed_mps)
     joint_caps, rates = self.joint_speed_caps(path)
     if joint_caps is not None:

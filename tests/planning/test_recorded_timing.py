@@ -62,7 +62,7 @@ def test_a_stroke_with_times_is_one_move_at_its_pace_and_one_without_is_the_look
   ((path, law),) = timing.moves(_pieces(stroke), True, _STEP_M, _PLANE, stroke=stroke)
   assert isinstance(law, recorded_timing.ReplayLaw) and law.length == pytest.approx(0.02)
   assert law.time_scale == law.needed_scale >= 1.0
-  np.testing.assert_allclose(path[[0, -1], 0], [0.0, 0.02])
+  np.testing.assert_allclose(path[[0, -1], 0], [0.0, 0.02], atol=1e-15)
   untimed = dataclasses.replace(stroke, time_s=None)
   blended = lookahead.BlendedTiming().moves(_pieces(untimed), True, _STEP_M, _PLANE)
   mine = timing.moves(_pieces(untimed), True, _STEP_M, _PLANE, stroke=untimed)
@@ -70,6 +70,30 @@ def test_a_stroke_with_times_is_one_move_at_its_pace_and_one_without_is_the_look
   for (p, a), (q, b) in zip(mine, blended):
     np.testing.assert_array_equal(p, q)
     np.testing.assert_array_equal(a.s, b.s)
+
+
+def test_a_recorded_corner_is_rounded_and_each_vertex_keeps_its_time():
+  # A tablet's trace turns at its samples: unrounded, the pen's velocity turned within a tick
+  # there however slow the writer was (the elbow took 50 rad/s^2 on the "Li Ang" sample).
+  timing = recorded_timing.RecordedTiming()
+  corner = np.array([[0.0, 0.3], [0.01, 0.3], [0.01, 0.31]])
+  stroke = layout.Stroke(segments=(corner[:2], corner[1:]), char="", char_index=0,
+                         time_s=np.array([0.0, 0.3, 0.6]))
+  pieces = _pieces(stroke)
+  ((path, law),) = timing.moves(pieces, True, _STEP_M, _PLANE, stroke=stroke)
+  sharp = np.concatenate([pieces[0], pieces[1][1:]])
+  assert np.degrees(lookahead.turning_angles(sharp)).max() == pytest.approx(90.0)
+  turns = np.degrees(lookahead.turning_angles(path))  # the same 90 degrees, over 1.5 mm
+  assert turns.sum() == pytest.approx(90.0, abs=1e-6) and turns.max() < 50.0
+  assert (turns > 1.0).sum() >= 3
+  # Within the smoothing's 0.5 mm sigma of the corner, and on it elsewhere.
+  assert np.abs(path[:, 2] - 0.1).max() < 1e-12
+  assert geometry.polyline_length(path) == pytest.approx(0.02, abs=3e-4)
+  # The corner's vertex is passed at its recorded time (stretched by K), where the path turns.
+  t_corner = 0.3 * law.time_scale + timing.replay_smoothing_s * law.time_scale
+  s_corner = law.at(t_corner)[0]
+  bend = np.argmax(lookahead.turning_angles(path))
+  assert s_corner == pytest.approx(geometry.cumulative_length(path)[bend], abs=1e-3)
 
 
 def test_uniformly_slows_every_replayed_stroke_by_the_largest_factor():

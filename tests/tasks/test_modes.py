@@ -34,6 +34,9 @@ _MODES = {
     # Raised 4 mm (the pen digs as deep, within the 5 mm allowed), toward the base and turned.
     "offset": dict(surface_offset=(0.02, -0.02, 0.004, -0.09)),
     "convex_jitter_contact": dict(convex=True, contact=True, surface_jitter=True, random=11),
+    # The handwriting tasks at the writer's own pace: their default sample, whose tablet corners
+    # took the elbow to 50 rad/s^2 before the replay's path was smoothed.
+    "recorded": dict(timing="recorded"),
 }
 # A sphere's: toward the base and flatter (a larger radius), without a yaw (the bowl's far side
 # then rises 3.5 mm into the planned strokes).
@@ -47,7 +50,7 @@ def _finished(task_name, mode):
     kwargs["text"] = _TEXT[task_name]
   if task_name.endswith("_drawing"):
     kwargs.update(_DRAWING)
-  if task_name.endswith("_handwriting"):
+  if task_name.endswith("_handwriting") and mode != "recorded":
     kwargs.update(_HAND)
   if mode == "jitter_contact" and task_name.startswith("plane"):
     kwargs["locate"] = "camera"
@@ -101,8 +104,10 @@ def test_no_mode_faults(task_name, mode):
   assert any(env.task.surface_offset.as_tuple()) != (mode == "external")  # moved, or not
 
 
-@pytest.mark.parametrize("mode", ["brush", "contact", "external", "offset"])
-@pytest.mark.parametrize("task_name", robowriter_dmc.ALL_TASKS)
+@pytest.mark.parametrize("task_name, mode", [
+    *((name, mode) for name in robowriter_dmc.ALL_TASKS
+      for mode in ("brush", "contact", "external", "offset")),
+    ("plane_handwriting", "recorded"), ("sphere_handwriting", "recorded")])
 def test_no_mode_jolts_the_joints(task_name, mode):
   # (Not with a jittered surface in contact: a seek for a surface lower than planned starts at
   # 0.25 m/s at once, and the touch it ends in jolts the wrist.)
