@@ -13,9 +13,11 @@ an admittance of damping b (F measured): pressed too hard, the holder backs
 off at up to F*/b (with the pen up, that is all it does: a lift lets the
 force go, and is not to be chased); with no contact while the plan writes, it seeks the
 surface faster, at v_seek (a guarded move; after 10 ms free, so a bounce
-does not count), on through the touch until the nib's spring holds 0.8 F*
-(its force, not the contact's, which spikes at a landing), and the
-admittance takes over. e is kept between strokes (the surface's error
+does not count), on through the touch, slowing as the nib's spring takes
+0.8 F* (its force, not the contact's, which spikes at a landing), and the
+admittance takes over where its own rate is the seek's. The rate de/dt
+changes at most at 3 m/s^2, the pen's own acceleration limit: the holder's
+velocity never steps. e is kept between strokes (the surface's error
 stays), and held while the pen is up and free.
 
 Where the pen meets the surface at an angle theta to its normal (a vertical
@@ -41,9 +43,15 @@ import dataclasses
 # The admittance's damping: backs off at up to F*/b = 0.1 m/s for 1 N ...
 _DAMPING_NSPM = 10.0
 # ... and the speed it seeks a surface that is not there, once the nib has
-# been free this many steps while writing (a step's bounce is not a missing surface).
-_SEEK_MPS = 0.25
+# been free this many steps while writing (a step's bounce is not a missing surface): as fast
+# as it can still stop within the spring's 4 mm to 0.8 F* at `_RATE_ACCEL_MPS2`, sqrt(2 a x).
+_SEEK_MPS = 0.15
 _SEEK_AFTER_STEPS = 5
+# The correction's rate changes at most this fast, m/s^2 (the pen's own pen-down acceleration
+# limit): started at once, a seek stepped the holder's velocity by 0.25 m/s within a tick
+# (380 rad/s^2 on the wrist), and the admittance, at a stroke's start on a surface higher than
+# planned, by 0.05 m/s (49 rad/s^2).
+_RATE_ACCEL_MPS2 = 3.0
 # A seek presses on through the touch until the spring holds this share of
 # the setpoint: from a bare touch the admittance alone takes b/k = 50 ms per e-fold.
 _SEEK_UNTIL = 0.8
@@ -51,6 +59,20 @@ _SEEK_UNTIL = 0.8
 _NOT_SEEKING, _SEEKING, _PRESSING_ON = "not seeking", "seeking", "pressing on"
 # Ink and the admittance count contact from this force on.
 TOUCH_FORCE_N = 0.05
+
+
+def admittance_rate_mps(force_n, setpoint_n, damping_nspm, along=1.0):
+  """The admittance's de/dt, m/s: cos(theta) clip(F* - F, -F*, F*) / b.
+
+  The error is clipped at the setpoint: an impact's spike does not throw the pen off.
+
+  Args:
+    force_n: the measured normal force F, N.
+    setpoint_n: F*, N.
+    damping_nspm: b, N s/m.
+    along: cos(theta), the share of the normal force along the pen.
+  """
+  return along * min(max(setpoint_n - force_n, -setpoint_n), setpoint_n) / damping_nspm
 
 
 @dataclasses.dataclass
@@ -77,6 +99,7 @@ class NormalForceController:
     self._free_steps = 0
     self._last_n = None  # the force the step before, N
     self._seek = _NOT_SEEKING
+    self._rate = 0.0  # the correction's rate the step before, m/s
 
   def reset(self):
     self.correction_m = 0.0
@@ -105,26 +128,35 @@ class NormalForceController:
       self._seek = _SEEKING
     elif touching and self._seek == _SEEKING:
       self._seek = _PRESSING_ON  # found: the spring's share is still to press
-    if self._seek == _PRESSING_ON and (spring_n is None or spring_n >= _SEEK_UNTIL * held):
-      self._seek = _NOT_SEEKING
+    # Over the last two steps: the loop cannot act at the step's own rate, and a contact
+    # that alternates at it (as the nib's did on a mug's flank) drives no correction.
+    mean = force_n if self._last_n is None else 0.5 * (force_n + self._last_n)
+    admitted = admittance_rate_mps(mean, self.setpoint_n, self.damping_nspm, along)
+    if self._seek == _PRESSING_ON:
+      # Slowing as the spring takes its share, down to the admittance's own rate, which then
+      # takes over from it at the same speed (handed over at a fifth of the seek's speed, the
+      # wrist jolted).
+      # It comes to rest at the spring's share, braking at the rate's limit: v = sqrt(2 a x)
+      # with x the travel left (a quicker stop overshot the force, stopped at once the nib
+      # bounced off).
+      to_press_m = 0.0 if spring_n is None else (_SEEK_UNTIL * held - spring_n) / self.stiffness_npm
+      rate = min(self.seek_mps, (2.0 * _RATE_ACCEL_MPS2 * max(to_press_m, 0.0))**0.5)
+      if rate <= admitted or to_press_m <= 0.0:
+        self._seek = _NOT_SEEKING
     if self._seek == _SEEKING:
       rate = self.seek_mps  # the surface is farther than planned
-    elif self._seek == _PRESSING_ON:
-      # Slowing over the second half, to a fifth: stopped at once, the nib bounced off.
-      remaining = 1.0 - spring_n / (_SEEK_UNTIL * held)
-      rate = self.seek_mps * min(1.0, max(2.0 * remaining, 0.2))
-    elif touching or (pen_down and self._free_steps <= _SEEK_AFTER_STEPS):
-      # Over the last two steps: the loop cannot act at the step's own rate, and a contact
-      # that alternates at it (as the nib's did on a mug's flank) drives no correction.
-      # The error is clipped at the setpoint: an impact's spike does not throw the pen off.
-      mean = force_n if self._last_n is None else 0.5 * (force_n + self._last_n)
-      error = min(max(self.setpoint_n - mean, -self.setpoint_n), self.setpoint_n)
+    elif self._seek == _NOT_SEEKING and (touching or (pen_down and
+                                                      self._free_steps <= _SEEK_AFTER_STEPS)):
       if not pen_down:
         # Touching with the pen up (a lift leaving the paper, or a descent meeting a surface
         # higher than planned) it only backs off: chasing the force a lift lets go, it
         # pressed deeper at 0.1 m/s until the nib came free, and the arm jumped up then.
-        error = min(error, 0.0)
-      rate = along * error / self.damping_nspm
+        admitted = min(admitted, 0.0)
+      rate = admitted
+    elif self._seek == _NOT_SEEKING:
+      rate = 0.0
+    most = _RATE_ACCEL_MPS2 * self.step_s
+    rate = self._rate = min(max(rate, self._rate - most), self._rate + most)
     self._last_n = force_n
     if rate:
       bound = self.max_correction_m  # plain floats: this runs every step

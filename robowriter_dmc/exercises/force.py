@@ -9,8 +9,6 @@ from robowriter_dmc.control import force as force_lib
 from robowriter_dmc.exercises import checking
 
 _TOLERANCE_M = 1e-12
-# The nib's spring, N/m: the reference controller needs one; a touching step does not use it.
-_STIFFNESS_NPM = 200.0
 
 
 def _cases():
@@ -32,12 +30,10 @@ def _cases():
 
 
 def reference_step(correction_m, force_n, setpoint_n, damping_nspm, step_s, bound_m):
-  """The package's own controller (`force.NormalForceController`) taking one touching step."""
-  controller = force_lib.NormalForceController(
-      setpoint_n, _STIFFNESS_NPM, step_s, max_correction_m=bound_m, damping_nspm=damping_nspm,
-      correction_m=correction_m)
-  controller.depth(force_n, pen_down=True)
-  return controller.correction_m
+  """One touching step of the package's own admittance law (`force.admittance_rate_mps`, what
+  `force.NormalForceController` follows; it also limits how fast that rate may change)."""
+  rate = force_lib.admittance_rate_mps(force_n, setpoint_n, damping_nspm)
+  return min(max(correction_m + rate * step_s, -bound_m), bound_m)
 
 
 def check_admittance_step(step):

@@ -37,8 +37,8 @@ _LANDING_MPS = 0.1
 # surface is written at under a pen (`projection.MAX_STEEPNESS_DEG`).
 _MIN_ALONG = 0.5
 # The longest a stroke waits for the nib to touch (a seek of the largest
-# correction, 15 mm at 0.25 m/s, takes 60 ms), s.
-_HOLD_MAX_S = 0.1
+# correction, 15 mm at up to 0.15 m/s reached at 3 m/s^2, takes 125 ms), s.
+_HOLD_MAX_S = 0.15
 
 
 def may_hold(tool):

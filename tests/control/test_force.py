@@ -22,35 +22,50 @@ def test_at_the_setpoint_it_presses_the_springs_share():
   assert depth == pytest.approx(1.0 / 200.0)
 
 
-def test_without_contact_it_seeks_the_surface_gently_then_fast():
-  controller = _controller()
-  gentle = _STEP_S * 1.0 / controller.damping_nspm  # F*/b a step
-  # A bounce's few steps free: the admittance's pace. The count is the module's (no attribute).
+# The module's limit on how fast the correction's rate changes (no attribute), m/s per step.
+_MOST_PER_STEP = force._RATE_ACCEL_MPS2 * _STEP_S  # noqa: SLF001
+
+
+def _rates(controller, forces, **kwargs):
+  """(N,) the correction's rate over each of `forces`' steps, m/s."""
+  rates = []
+  for force_n in forces:
+    before = controller.correction_m
+    controller.depth(force_n, **kwargs)
+    rates.append((controller.correction_m - before) / _STEP_S)
+  return np.array(rates)
+
+
+def test_without_contact_it_seeks_the_surface_gently_then_fast_and_never_steps_its_speed():
+  controller = _controller(max_correction_m=1.0)  # no bound reached here
+  gentle = 1.0 / controller.damping_nspm  # F*/b
+  # A bounce's few steps free: toward the admittance's pace. The count is the module's.
   grace_steps = force._SEEK_AFTER_STEPS  # noqa: SLF001
-  for _ in range(grace_steps):
-    controller.depth(0.0, pen_down=True)
-  assert controller.correction_m == pytest.approx(grace_steps * gentle)
-  before = controller.correction_m
-  for _ in range(20):  # still no surface: a guarded move toward it
-    controller.depth(0.0, pen_down=True)
-  assert controller.correction_m - before == pytest.approx(20 * _STEP_S * controller.seek_mps)
-  controller.depth(1.0, pen_down=True)  # touching: the free count starts again
-  controller.depth(0.0, pen_down=True)  # (over this step and the touch, 0.5 N: half the pace)
-  after_touch = controller.correction_m
-  controller.depth(0.0, pen_down=True)
-  assert controller.correction_m - after_touch == pytest.approx(gentle)
+  rates = _rates(controller, [0.0] * grace_steps, pen_down=True)
+  np.testing.assert_allclose(rates, np.minimum(gentle, _MOST_PER_STEP * np.arange(1, 6)))
+  rates = _rates(controller, [0.0] * 60, pen_down=True)  # still none: a guarded move toward it
+  assert rates[-1] == pytest.approx(controller.seek_mps)
+  assert np.abs(np.diff(rates)).max() <= _MOST_PER_STEP * (1 + 1e-9)
+  # Touching (the free count starts again), then free: back down, at the same limit, to the
+  # admittance's pace over the touch and this step (0.5 N: half of it), then its own.
+  rates = _rates(controller, [1.0] + [0.0] * 60, pen_down=True)
+  assert np.abs(np.diff(rates)).max() <= _MOST_PER_STEP * (1 + 1e-9)
+  assert rates[-1] == pytest.approx(controller.seek_mps)  # free again past the grace: a seek
 
 
 def test_an_impact_backs_it_off_no_faster_than_it_seeks():
   controller = _controller()
-  controller.depth(400.0, pen_down=True)
-  assert controller.correction_m == pytest.approx(-_STEP_S * 1.0 / controller.damping_nspm)
+  rates = _rates(controller, [400.0] * 40, pen_down=True)
+  np.testing.assert_allclose(rates, -np.minimum(1.0 / controller.damping_nspm,
+                                                _MOST_PER_STEP * np.arange(1, 41)))
 
 
 def test_pen_up_and_free_it_holds_what_it_learned():
   controller = _controller()
   for _ in range(20):
     controller.depth(0.0, pen_down=True)
+  for _ in range(60):  # the seek slows to rest, at the limit, then it holds
+    controller.depth(0.0, pen_down=False)
   learned = controller.correction_m
   for _ in range(20):
     controller.depth(0.0, pen_down=False)
@@ -91,8 +106,8 @@ def test_a_seek_presses_on_through_the_touch_to_the_band(surface_m):
   in_band = next(i for i, f in enumerate(forces) if f >= 0.7)
   alone = _press_on_a_surface_lower_than_planned(surface_m, press_on=False)
   in_band_alone = next(i for i, f in enumerate(alone) if f >= 0.7)
-  assert in_band - touch <= 10  # within 20 ms of the touch ...
-  assert in_band_alone - touch >= 2 * (in_band - touch)  # ... the admittance alone takes twice that
+  assert in_band - touch <= 20  # within 40 ms of the touch, braking at 3 m/s^2 ...
+  assert in_band_alone >= in_band  # ... no later than with the seek ended at the touch
   assert max(forces) <= 1.3
   assert forces[-1] == pytest.approx(1.0, abs=0.01)  # then the admittance holds the setpoint
 
@@ -102,10 +117,8 @@ def test_once_pressed_on_it_does_not_seek_again_while_touching():
   for _ in range(10):  # free: seeking
     controller.depth(0.0, pen_down=True, spring_n=0.0)
   controller.depth(0.9, pen_down=True, spring_n=0.9)  # touched, the spring past 0.8 of 1 N
-  for _ in range(20):  # pressed too hard: the admittance backs off, and keeps backing off
-    before = controller.correction_m
-    controller.depth(1.5, pen_down=True, spring_n=0.5)
-    assert controller.correction_m < before
+  rates = _rates(controller, [1.5] * 40, pen_down=True, spring_n=0.5)  # pressed too hard:
+  assert np.all(np.diff(rates) <= 1e-12) and np.all(rates[-20:] < 0)  # it backs off, and keeps on
 
 
 @pytest.mark.parametrize("degrees", [0.0, 30.0, 48.0])
@@ -135,5 +148,6 @@ def test_a_force_that_alternates_at_the_steps_rate_drives_no_correction():
     controller.depth(0.0 if k % 2 == 0 else 2.0, pen_down=True)
     corrections.append(controller.correction_m)
   gentle = _STEP_S * 1.0 / controller.damping_nspm
-  assert corrections[0] == pytest.approx(0.5 * gentle)  # the first step over 1 N and 0 N
+  # The first step over 1 N and 0 N: toward half the pace, as fast as the rate may change.
+  assert corrections[0] == pytest.approx(min(0.5 * gentle, _MOST_PER_STEP * _STEP_S))
   assert np.ptp(corrections[1:]) == 0.0

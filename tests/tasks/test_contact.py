@@ -11,6 +11,7 @@ from robowriter_dmc import runner
 from robowriter_dmc.control import force
 from robowriter_dmc.grading import checks
 from robowriter_dmc.grading import report
+from robowriter_dmc.tasks import tools
 
 
 @functools.lru_cache(maxsize=None)
@@ -132,7 +133,8 @@ def test_a_sheet_out_of_the_seeks_reach_is_not_waited_for():
   # 20 mm low, past the 15 mm the correction may learn: the first stroke waits
   # while the seek goes on, and the others start on time, so the episode ends.
   env = _finished("plane_text", (0.0, 0.0, -0.02, 0.0))
-  assert 0.0 < env.physics.time() - env.task.plan_time_s <= 0.1
+  waited = env.physics.time() - env.task.plan_time_s  # the longest wait, the module's
+  assert 0.0 < waited <= tools._HOLD_MAX_S + 1e-9  # noqa: SLF001
   result = {c.name: c.passed for c in checks.check_episode(env.task, "plane_text")}
   assert result["finished"] and result["end_pose"]
   assert not result["pen_force"]  # the report says what went wrong: it wrote with no force

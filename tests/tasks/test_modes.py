@@ -109,8 +109,8 @@ def test_no_mode_faults(task_name, mode):
       for mode in ("brush", "contact", "external", "offset")),
     ("plane_handwriting", "recorded"), ("sphere_handwriting", "recorded")])
 def test_no_mode_jolts_the_joints(task_name, mode):
-  # (Not with a jittered surface in contact: a seek for a surface lower than planned starts at
-  # 0.25 m/s at once, and the touch it ends in jolts the wrist.)
+  # (Not with a jittered surface in contact: on the sphere a hop after a correction of 10 mm
+  # or more is stretched past the nib's timing, 25.3 rad/s^2; docs/timing.md.)
   env = _finished(task_name, mode)
   accel = test_writing.joint_accel_max(env.task.tip_record())
   assert accel <= test_writing.JOINT_ACCEL_LIMIT_RADPS2, accel
