@@ -122,7 +122,8 @@ class RecordedTiming(lookahead.BlendedTiming):
       stroke's velocity at the recorded pace, 20 ms, not the look-ahead's
       15 (which the strokes without times and the hops keep): they are what
       smooth a tablet's jagged samples, and with less of them a replay needs
-      a larger K (3.98 against 3.80 for the "Li Ang" sample).
+      a larger K (3.98 against 3.80 for the "Li Ang" sample, measured before
+      the replayed path was smoothed too).
     time_scale: K for every recorded stroke; None (the default) lets each
       law carry its own needed K, which `uniformly` then makes one.
   """
