@@ -60,6 +60,7 @@ _ENV_PARTS = _TASK_PARTS + (
     ("observations (scheduled)", [("dm_control_compat.py", "prepare_for_next_control_step"),
                                   ("observation/updater.py", "prepare_for_next_control_step")]),
     ("observations (updated: read)", [("dm_control_compat.py", "update"),
+                                      ("dm_control_compat.py", "observe_one_step"),
                                       ("observation/updater.py", "update")]),
     ("observations (handed out)", [("dm_control_compat.py", "get_observation"),
                                    ("observation/updater.py", "get_observation")]),

@@ -17,6 +17,7 @@ may use it.
 
 from absl import logging
 from dm_control import composer
+from dm_control.composer import environment as environment_lib
 from dm_control.composer import observation
 from dm_control.composer.observation import updater as updater_lib
 from dm_control.mujoco import engine
@@ -128,8 +129,9 @@ def checked_physics_step(physics):
   that copies MuJoCo's warning counters before the step and compares them
   after, element by element, in numpy: on the writing tasks that costs more
   than the step itself. This takes the step as `unchecked_physics_step`
-  does and compares the counters as bytes; only when they changed (MuJoCo
-  warned) does it make the check's own comparison, and then it raises
+  does and compares MuJoCo's warning statistics as bytes (`_warning_stats`);
+  only when they changed (MuJoCo warned) does it make the check's own
+  comparison of the counters, and then it raises
   `control.PhysicsError` with the check's message, or logs it inside
   `physics.suppress_physics_errors()`, as the check does.
 
@@ -148,13 +150,14 @@ def checked_physics_step(physics):
   if unchecked == physics.step:
     return physics.step
   counters = physics.data.ptr.warning.number  # a view: MuJoCo counts into it
+  warnings, numbers = _warning_stats(physics.data.ptr)
   names = list(mujoco.mjtWarning.__members__)
 
   def checked_step():
-    before = counters.tobytes()
+    before = warnings.tobytes()
     unchecked()
-    if counters.tobytes() != before:
-      new = np.greater(counters, np.frombuffer(before, counters.dtype))
+    if warnings.tobytes() != before:
+      new = np.greater(counters, np.frombuffer(before, counters.dtype)[numbers])
       if any(new):
         message = engine._INVALID_PHYSICS_STATE.format(
             warning_names=", ".join(np.compress(new, names)))
@@ -162,6 +165,21 @@ def checked_physics_step(physics):
           raise control.PhysicsError(message)
         logging.warning(message)  # the check's `logging.warn`, by its own name
   return checked_step
+
+
+def _warning_stats(data):
+  """MuJoCo's warning statistics, one contiguous view, and the counters' place in it.
+
+  `mjWarningStat` is {int lastinfo; int number;}: all of them are copied in
+  one go, where the strided `number` view takes three times as long. Laid
+  out otherwise: the counters themselves.
+  """
+  lastinfo, number = data.warning.lastinfo, data.warning.number
+  if (lastinfo.dtype == number.dtype == np.int32 and lastinfo.strides == number.strides == (8,)
+      and number.ctypes.data - lastinfo.ctypes.data == 4):
+    return (np.lib.stride_tricks.as_strided(lastinfo, (2 * len(number),), (4,), writeable=False),
+            slice(1, None, 2))
+  return number, slice(None)
 
 
 def _is_plain(enabled):
@@ -190,7 +208,8 @@ class _QuickUpdater(observation.Updater):
   which gives them all (the writing task's shared per-step read). The
   observations are the same arrays, in the same order; each callable (and
   corruptor) is called as often as composer's calls it, and when, unless
-  `read()` stands for them all.
+  `read()` stands for them all. With one physics step per control step,
+  `observe_one_step` makes the control step's three calls in one.
 
   Otherwise a plain observable whose buffer holds no more than one control
   step's physics steps is still scheduled on exactly the last `buffer_size`
@@ -227,6 +246,7 @@ class _QuickUpdater(observation.Updater):
     if (len(together) == 1 and observations is not None
         and tuple(enabled) == tuple(observations.names) and all(own for _, _, own in self._calls)):
       self._read = observations.read
+    self._reader = self._read or self._read_each
     # The reset's values, which composer's updater has just buffered: read as it reads them.
     self._values = {name: e.buffer.read(self._step_counter) for name, e in enabled.items()}
     self._own = True  # whether `_values` may be handed out as they are
@@ -261,12 +281,23 @@ class _QuickUpdater(observation.Updater):
       return super().update()
     self._step_counter += 1
     if self._step_counter == self._due:
-      if self._read is not None:
-        self._values = self._read()
-      else:  # a new array as it is, else a copy now, as composer's buffer takes one
-        self._values = {name: call() if new else np.array(call())
-                        for name, call, new in self._calls}
+      self._values = self._reader()
       self._own = True
+
+  def _read_each(self):  # a new array as it is, else a copy now, as composer's buffer takes one
+    return {name: call() if new else np.array(call()) for name, call, new in self._calls}
+
+  def observe_one_step(self):
+    """A direct updater's control step of one physics step: its three calls' values, in one.
+
+    `prepare_for_next_control_step`, `update` and `get_observation`, called
+    where `update` is: the observations read then, handed out.
+    """
+    self._step_counter += 1
+    self._due = self._step_counter
+    values = self._values = self._reader()
+    self._own = False
+    return values
 
   def get_observation(self):
     if not self.direct:
@@ -289,10 +320,13 @@ class QuickObservationEnvironment(composer.Environment):
     check made cheaply.
   - `step` is composer's `Environment.step`, the same calls in the same
     order, written for one physics step per control step whose substep
-    hooks are composer.Task's empty ones (the step's own hooks are called as
-    composer calls them, its step count with them): composer's, for the
-    general case, goes through a loop of substeps and their hooks, and the
-    physics' wrapper for its time. Otherwise it is composer's own.
+    hooks are composer.Task's empty ones: composer's, for the general case,
+    goes through a loop of substeps and their hooks, and the physics'
+    wrapper for its time. The step's own hooks are composer's hooks', or,
+    when the task's are the only ones (no entity's, no extra hook), the
+    task's called directly, the step counted and logged as the hooks count
+    and log it. The timestep is made as `TimeStep(...)` makes its tuple.
+    Otherwise it is composer's own.
 
   What a step computes, and what it observes, is unchanged.
 
@@ -301,9 +335,11 @@ class QuickObservationEnvironment(composer.Environment):
   and `_strip_singleton_obs_buffer_dim` (composer takes no updater from
   outside: it is a class, not a function, because composer calls the
   factory on itself), and the private `Environment._substep`. Its `step`
-  reads composer's private state: `_reset_next_step`, `_hooks` (and its
-  hooks' `entity_hooks` and `extra_hooks`), `_observation_updater`,
-  `_n_sub_steps`, `_physics_proxy`, `_time_limit`,
+  reads composer's private state: `_reset_next_step`, `_hooks` (its
+  `_before_step`, `_after_step`, `_before_substep` and `_after_substep`
+  hooks' `entity_hooks` and `extra_hooks`, and its `_episode_step_count`,
+  logged every `environment._STEPS_LOGGING_INTERVAL` steps),
+  `_observation_updater`, `_n_sub_steps`, `_physics_proxy`, `_time_limit`,
   `_raise_exception_on_physics_error`.
   """
 
@@ -353,17 +389,25 @@ class QuickObservationEnvironment(composer.Environment):
             and not any(getattr(hooks, name).entity_hooks or getattr(hooks, name).extra_hooks
                         for name in ("_before_substep", "_after_substep"))):
       return None
-    step = self._physics_step_now()
+    # The task's own step hooks alone (no entity's, no extra ones): called here, not through
+    # `hooks`, which counts the step, calls them and loops over none.
+    task_hooks_only = not any(getattr(hooks, name).entity_hooks or getattr(hooks, name).extra_hooks
+                              for name in ("_before_step", "_after_step"))
     return (hooks, self._physics_proxy, self.random_state, task, self._observation_updater,
-            step, self._stepped_data)
+            self._physics_step_now(), self._stepped_data, task_hooks_only)
 
   def step(self, action):
     direct = self._direct_step
     if direct is None or self._reset_next_step:
       return super().step(action)
-    hooks, physics, random_state, task, updater, step, data = direct
-    hooks.before_step(physics, action, random_state)  # the task's, its entities', the count
-    updater.prepare_for_next_control_step()
+    hooks, physics, random_state, task, updater, step, data, task_hooks_only = direct
+    if task_hooks_only:  # `hooks.before_step`'s count and log, then the task's hook
+      count = hooks._episode_step_count = hooks._episode_step_count + 1
+      if count % _LOG_EVERY_STEPS == 0:
+        logging.info("The current episode has been running for %d steps.", count)
+      task.before_step(physics, action, random_state)
+    else:
+      hooks.before_step(physics, action, random_state)
     try:
       step()
       physics_is_divergent = False
@@ -372,19 +416,23 @@ class QuickObservationEnvironment(composer.Environment):
         raise
       logging.warning(e)
       physics_is_divergent = True
-    hooks.after_step(physics, random_state)
-    updater.update()
+    if task_hooks_only:
+      task.after_step(physics, random_state)
+    else:
+      hooks.after_step(physics, random_state)
+    observation_ = updater.observe_one_step()  # prepared, updated and handed out
     if not physics_is_divergent:
       reward = task.get_reward(physics)
       discount = task.get_discount(physics)
       terminating = task.should_terminate_episode(physics) or data.time >= self._time_limit
     else:
       reward, discount, terminating = 0.0, 0.0, True
-    observation_ = updater.get_observation()
-    if not terminating:
-      return _TimeStep(_MID, reward, discount, observation_)
+    if not terminating:  # `TimeStep(...)`'s tuple, made without its generated `__new__`
+      return _new_tuple(_TimeStep, (_MID, reward, discount, observation_))
     self._reset_next_step = True
-    return _TimeStep(_LAST, reward, discount, observation_)
+    return _new_tuple(_TimeStep, (_LAST, reward, discount, observation_))
 
 
 _TimeStep, _MID, _LAST = dm_env.TimeStep, dm_env.StepType.MID, dm_env.StepType.LAST
+_new_tuple = tuple.__new__
+_LOG_EVERY_STEPS = environment_lib._STEPS_LOGGING_INTERVAL

@@ -9,12 +9,14 @@ last test checks that no other module of the package names them.
 import ast
 import importlib.metadata
 import inspect
+import logging
 import pathlib
 import types
 
 from dm_control import composer
 from dm_control import mujoco as dm_mujoco
 from dm_control import suite as dm_suite
+from dm_control.composer import environment as environment_lib
 from dm_control.composer import observation
 from dm_control.composer.observation import updater as updater_lib
 from dm_control.mujoco import engine
@@ -39,7 +41,8 @@ _PRIVATE_NAMES = frozenset({
     "_physics_steps_per_control_step", "_step_counter", "_strip_singleton_buffer_dim",
     "_warnings_cause_exception", "_INVALID_PHYSICS_STATE", "_substep", "_hooks",
     "_before_substep", "_after_substep", "_physics_proxy", "_reset_next_step",
-    "_observation_updater", "_n_sub_steps", "_raise_exception_on_physics_error"})
+    "_observation_updater", "_n_sub_steps", "_raise_exception_on_physics_error",
+    "_before_step", "_after_step", "_episode_step_count", "_STEPS_LOGGING_INTERVAL"})
 # Private names with a public twin that the package uses instead, compat included.
 _PUBLIC_TWINS = {"_scene": (engine.Camera, "scene")}
 _STEPS = 40
@@ -150,6 +153,18 @@ def test_checked_physics_step_raises_and_logs_as_physics_steps_check_does(env):
   assert quiet._warnings_cause_exception is True
 
 
+def test_the_warning_counters_are_read_from_one_contiguous_view(env):
+  """MuJoCo's mjWarningStat is {int lastinfo; int number;}: the check copies all of them at once."""
+  data = env.physics.copy().data.ptr
+  warnings, numbers = dm_control_compat._warning_stats(data)
+  assert warnings.flags.c_contiguous and numbers == slice(1, None, 2), (
+      "mujoco changed mjWarningStat's layout: the check reads the strided counters instead")
+  data.warning.number[:] = np.arange(len(data.warning.number))
+  data.warning.lastinfo[:] = -1
+  np.testing.assert_array_equal(warnings[numbers], data.warning.number)
+  np.testing.assert_array_equal(warnings[0::2], data.warning.lastinfo)
+
+
 def test_rendering_contexts_if_made_sees_contexts_without_making_them():
   physics = dm_mujoco.Physics.from_xml_string("<mujoco><worldbody/></mujoco>")
   try:
@@ -256,7 +271,17 @@ def test_composers_step_is_the_one_the_direct_step_takes(env):
   for name in ("_reset_next_step", "_hooks", "_observation_updater", "_n_sub_steps",
                "_physics_proxy", "_raise_exception_on_physics_error", "_time_limit"):
     assert hasattr(env, name), _changed(f"composer.Environment's `{name}`")
-  for name in ("_before_substep", "_after_substep"):
+  hooks = inspect.getsource(environment_lib._EnvironmentHooks.before_step)
+  assert _calls_in_order(hooks, [
+      "self._episode_step_count += 1", "_STEPS_LOGGING_INTERVAL", "logging.info(",
+      "self._task.before_step(", "self._before_step.entity_hooks", "self._before_step.extra_hooks"
+  ]), _changed("composer's hooks' `before_step`, which the direct step takes for the task's own")
+  assert _calls_in_order(inspect.getsource(environment_lib._EnvironmentHooks.after_step), [
+      "self._task.after_step(", "self._after_step.entity_hooks", "self._after_step.extra_hooks"
+  ]), _changed("composer's hooks' `after_step`")
+  assert isinstance(environment_lib._STEPS_LOGGING_INTERVAL, int)
+  assert hasattr(env._hooks, "_episode_step_count"), _changed("composer's hooks' step count")
+  for name in ("_before_substep", "_after_substep", "_before_step", "_after_step"):
     hook = getattr(env._hooks, name, None)
     assert hasattr(hook, "entity_hooks") and hasattr(hook, "extra_hooks"), _changed(
         f"composer's hooks' `{name}`")
@@ -319,6 +344,8 @@ def test_the_quick_environment_observes_and_steps_what_composers_own_does(monkey
   assert [c for c in calls if c is plain._observation_updater] and not [
       c for c in calls if c is quick._observation_updater]
   assert quick._direct_step is not None and quick._observation_updater._read is not None
+  # It counts the episode's steps as composer's hooks do (they log every so many).
+  assert quick._hooks._episode_step_count == plain._hooks._episode_step_count > 0
 
 
 @pytest.mark.parametrize("task_name,kwargs", [
@@ -366,17 +393,40 @@ def test_observables_set_up_otherwise_are_observed_as_composer_observes_them(
   assert updater.direct is direct and (updater.direct and updater._read is not None) is together
 
 
-def test_with_an_extra_hook_the_environment_steps_as_composers_own(monkeypatch):
+def test_the_direct_step_logs_a_long_episode_as_composers_hooks_do(caplog):
+  kwargs = {"text": "Hi", "random": 0}
+  quick = robowriter_dmc.load("plane_text", task_kwargs=kwargs)
+  plain = _composers_own(quick, "plane_text", kwargs)
+  logged = []
+  for stepped in (quick, plain):
+    stepped.reset()
+    stepped._hooks._episode_step_count = environment_lib._STEPS_LOGGING_INTERVAL - 1
+    caplog.clear()
+    with caplog.at_level(logging.INFO):
+      stepped.step(np.zeros(6))
+    logged.append([r.getMessage() for r in caplog.records if "running for" in r.getMessage()])
+  assert quick._direct_step is not None and quick._direct_step[-1]  # the direct step's own count
+  assert logged[0] == logged[1] == [
+      f"The current episode has been running for {environment_lib._STEPS_LOGGING_INTERVAL} steps."]
+
+
+@pytest.mark.parametrize("hook_name,direct", [
+    ("after_substep", False),  # composer's own step
+    ("before_step", True), ("after_step", True),  # the direct step, through composer's hooks
+])
+def test_with_an_extra_hook_the_environment_steps_as_composers_own(hook_name, direct):
   kwargs = {"text": "Hi", "random": 0}
   quick = robowriter_dmc.load("plane_text", task_kwargs=kwargs)
   plain = _composers_own(quick, "plane_text", kwargs)
   seen = []
   for env in (quick, plain):
-    env.add_extra_hook("after_substep", lambda physics, random_state: seen.append(1))
+    env.add_extra_hook(hook_name, lambda *args: seen.append(len(args)))
   _step_both(quick, plain, 100)
-  assert len(seen) == 2 * 100 and quick._direct_step is None  # composer's own step
-  quick.reset()
-  assert quick._direct_step is None
+  assert seen == [3 if hook_name == "before_step" else 2] * (2 * 100)
+  for _ in range(2):  # before and after a reset
+    assert (quick._direct_step is not None) is direct
+    assert not direct or not quick._direct_step[-1]  # not the task's hooks alone
+    quick.reset()
 
 
 def _names_in(tree):

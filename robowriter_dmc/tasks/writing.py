@@ -22,6 +22,7 @@ its ink) are its properties and queries below the Composer hooks.
 
 import functools
 import math
+import operator
 import struct
 
 from dm_control import composer
@@ -586,11 +587,12 @@ class _Observations:
       one["surface_offset"] = lambda: np.array(placement.offset.as_tuple())
     self._one = one
     self.names = tuple(one)
-    self._parts, start = [], 0
+    parts, start = [], 0
     for name in self.names:
-      self._parts.append((name, slice(start, start + self._WIDTHS[name])))
+      parts.append(slice(start, start + self._WIDTHS[name]))
       start += self._WIDTHS[name]
     self._size = start
+    self._views = operator.itemgetter(*parts)  # each observation's view, in one call
     self._pack = struct.Struct(f"{start}d").pack_into
 
   def bind(self, joint_pos, joint_vel, tip):
@@ -611,10 +613,16 @@ class _Observations:
       extra += self._placement.offset.as_tuple()
     values = np.empty(self._size)
     self._pack(values, 0, *self._joint_pos.tolist(), *self._joint_vel.tolist(),
-               *self._tip.tolist(),
-               *clock.target_pos.tolist(), *clock.target_vel.tolist(),
+               *self._tip.tolist(), *clock.target_pos.tolist(), *clock.target_vel.tolist(),
                *clock.target_axis.tolist(), float(clock.pen_down), clock.progress, *extra)
-    return {name: values[part] for name, part in self._parts}
+    views = self._views(values)
+    # Constant keys: the dict is made at its size at once (`dict(zip(...))` grows it as it goes).
+    observations = {"joint_pos": views[0], "joint_vel": views[1], "pen_tip_pos": views[2],
+                    "pen_target_pos": views[3], "pen_target_vel": views[4],
+                    "pen_target_axis": views[5], "pen_down": views[6], "progress": views[7]}
+    if len(views) > 8:
+      observations.update(zip(self.names[8:], views[8:]))
+    return observations
 
 
 class _Observable(observable.Observable):
