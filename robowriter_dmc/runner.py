@@ -2,7 +2,7 @@
 
 With the built-in controller and zero actions nobody reads the observations,
 and building them (with the reward and the environment's own bookkeeping)
-makes a step 1.3 to 1.4 times as long (bench/env_step.py). Exporting, grading and
+makes a step 1.2 to 1.3 times as long (bench/env_step.py). Exporting, grading and
 benchmarks need only what the task records of the pen tip, so `run_episode`
 then calls what `composer.Environment.step` calls of the task and the
 physics, in the same order, and skips the rest. The trajectory is the same,
