@@ -48,6 +48,7 @@ bench: setup
 	$(BIN)/python bench/layout.py
 	$(BIN)/python bench/motion.py
 	$(BIN)/python bench/env_step.py
+	$(BIN)/python bench/env_step_parts.py
 	$(BIN)/python examples/jacobian_transpose_policy.py
 	$(BIN)/python bench/long_text.py
 	$(BIN)/python bench/export.py
