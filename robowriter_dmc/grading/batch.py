@@ -21,6 +21,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -371,6 +372,28 @@ def run_row_remotely(row, row_timeout_s, video, confinement):
   return outcome, files
 
 
+def _refused(address, timeout_s=2.0):
+  """Why a TCP scheduler address refuses a connection (a message), or None.
+
+  Only for `tcp://host:port` and bare `host:port` addresses: nothing listening
+  there is known at once. Other schemes (tls, inproc, a scheduler file's) are
+  left to Dask's own client.
+  """
+  scheme, _, rest = address.rpartition("://")
+  if scheme not in ("", "tcp"):
+    return None
+  host, _, port = rest.rpartition(":")
+  if not host or not port.isdigit():
+    return None
+  try:
+    socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s).close()
+  except ConnectionRefusedError as error:
+    return str(error)
+  except OSError:  # unreachable, filtered or slow: the client says what it finds
+    return None
+  return None
+
+
 class _DaskRows:
   """Runs rows on a Dask cluster's workers; their files are written here."""
 
@@ -381,6 +404,9 @@ class _DaskRows:
       raise ValueError("--dask needs the dask and distributed packages "
                        "(pip install 'robowriter_dmc[cluster]')") from error
     self._distributed = distributed
+    refused = _refused(address)
+    if refused:  # at once, where the Client would retry for its whole timeout first
+      raise ValueError(f"cannot reach the Dask scheduler at {address!r}: {refused}")
     try:
       self._client = distributed.Client(address, timeout=10)
     except (OSError, TimeoutError, ValueError) as error:

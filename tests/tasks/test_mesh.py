@@ -32,7 +32,6 @@ def _written(shape="panel", controller="builtin", pen="vertical"):
 
 
 @pytest.mark.parametrize("shape, controller, pen", [("panel", "builtin", "vertical"),
-                                                    ("panel", "external", "vertical"),
                                                     ("panel", "builtin", "normal"),
                                                     ("panel", "builtin", "contact"),
                                                     ("vase", "builtin", "vertical"),
@@ -67,10 +66,11 @@ def test_the_ink_follows_the_plan_on_the_mesh_and_every_check_passes(shape, cont
 
 
 def test_the_builtin_policy_writes_what_the_builtin_mode_writes():
-  for shape in ("panel", "vase"):
-    builtin, external = _written(shape)[0], _written(shape, "external")[0]
-    np.testing.assert_array_equal(external.task.tip_record()["tip"],
-                                  builtin.task.tip_record()["tip"])
+  # On the vase, written level: the panel's external mode is the plane's, from above (and the
+  # boundary's own tests step every mode through it).
+  builtin, external = _written("vase")[0], _written("vase", "external")[0]
+  np.testing.assert_array_equal(external.task.tip_record()["tip"],
+                                builtin.task.tip_record()["tip"])
 
 
 def test_the_mesh_stands_on_the_desk_and_its_label_is_where_the_pen_can_write():
