@@ -47,13 +47,14 @@ class PenKinematics:
     return data.site_xpos[self.site_id].copy(), jacobian[:3], axis, jacobian[3:]
 
   def now(self, data):
-    """(joint_pos, tip_pos, jac_pos, pen_axis, jac_rot) of `data` whose kinematics are current.
+    """(joint_pos, tip_pos, jacobian, pen_axis) of `data` whose kinematics are current.
 
     `read` and the joints' angles, without copies: for a caller that uses
-    them at once (the controller, every step). The angles, the tip and the
-    axis are views of `data` (made once per MjData: MuJoCo writes into the
-    same memory each step), the Jacobians this object's own; all change
-    with the next step, or the next call.
+    them at once (the controller, every step). The Jacobian is `read`'s two
+    stacked, (6, n): positional rows, then rotational. The angles, the tip
+    and the axis are views of `data` (made once per MjData: MuJoCo writes
+    into the same memory each step), the Jacobian this object's own; all
+    change with the next step, or the next call.
     """
     if data is not self._viewed:
       joint_pos = data.qpos[self.qpos_index] if isinstance(self.qpos_index, slice) else None
@@ -63,12 +64,8 @@ class PenKinematics:
     if joint_pos is None:  # joints not consecutive in qpos: no view of them
       joint_pos = data.qpos[self.qpos_index]
     mujoco.mj_jacSite(self._model, data, self._jac_pos, self._jac_rot, self.site_id)
-    if self._all_dofs:
-      jac_pos, jac_rot = self._jac_pos, self._jac_rot
-    else:
-      jacobian = self._jacobian[:, self.dof_index]
-      jac_pos, jac_rot = jacobian[:3], jacobian[3:]
-    return joint_pos, tip_pos, jac_pos, axis, jac_rot
+    jacobian = self._jacobian if self._all_dofs else self._jacobian[:, self.dof_index]
+    return joint_pos, tip_pos, jacobian, axis
 
   def at(self, joint_pos):
     """Like `read`, for the arm at `joint_pos` (rad), on a scratch copy of the state."""

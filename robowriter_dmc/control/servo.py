@@ -28,7 +28,7 @@ class BuiltinController:
   """Damped-least-squares IK on the pen tip (and axis), joint-space tracking on joint moves.
 
   Args:
-    kinematics: the task's `pen_kinematics.PenKinematics`.
+    kinematics: the task's `pen_kinematics.PenKinematics` (the arm's dofs consecutive).
     ik: an `ik.DifferentialIK`.
     pen_axis: function (3,) target -> (3,) unit pen axis wanted there.
     step_and_lead_s: (6,) the control step plus each servo's kv/kp, s.
@@ -37,14 +37,18 @@ class BuiltinController:
   """
 
   def __init__(self, kinematics, ik, pen_axis, step_and_lead_s, stiffness, step_s):
+    if not isinstance(kinematics.dof_index, slice):  # `_torque` reads views of them
+      raise ValueError("the arm's joints must be consecutive in the model's dofs")
     self._kinematics = kinematics
     self._step_s = step_s
     self._ik = ik
     self._pen_axis = pen_axis
     self._step_and_lead_s = step_and_lead_s
     self._stiffness = stiffness
-    self._fed_gain = stiffness * step_and_lead_s  # a torque fed forward, as a joint velocity
-    self._accel = self._product = None  # scratch for `_torque`, (nv,)
+    # Per joint, as plain floats: the step's sums are made on six numbers.
+    self._gains = list(zip(step_and_lead_s.tolist(), (step_and_lead_s - step_s).tolist(),
+                           stiffness.tolist(), (stiffness * step_and_lead_s).tolist()))
+    self._viewed = self._views = None  # `_torque`'s MjData, and its views and scratch
 
   def joint_velocity(self, model, data, sample):
     """(6,) joint velocities, rad/s, toward the plan's `sample` now.
@@ -53,9 +57,13 @@ class BuiltinController:
       model, data: the `MjModel` and the `MjData` of the arm, kinematics current.
       sample: the plan's `PlanSample` now (at the task's `plan_time_s`).
     """
-    kin = self._kinematics
+    return np.array(self.velocities(model, data, sample))
+
+  def velocities(self, model, data, sample):
+    """`joint_velocity` as six floats (the task adds them to its servo targets as floats)."""
+    half_step_s = 0.5 * self._step_s
     if sample.joint_pos is not None:
-      q = data.qpos[kin.qpos_index]
+      q = data.qpos[self._kinematics.qpos_index]
       # Joint space: aim the servo at the plan now with its velocity and torque
       # fed forward, kp ctrl = kp q* + kv w* + M qdd* + c(q, dq), so the error
       # it leaves is zero at any constant speed (and no step's lead to undo at
@@ -64,30 +72,46 @@ class BuiltinController:
       # moves the joint by its velocity at the step's end, and with dq* alone the
       # servo lagged (kv/kp) qdd* dt / 2, 1.5 mrad where the approach handed over
       # to the descent, which the IK then closed within a step (docs/ik.md).
-      torque = self._torque(model, data, sample.joint_acc)
-      lead_s = self._step_and_lead_s - self._step_s
-      velocity = sample.joint_vel + (0.5 * self._step_s) * sample.joint_acc
-      ctrl = sample.joint_pos + lead_s * velocity + torque / self._stiffness
-      return (ctrl - q) / self._step_and_lead_s  # the velocity `servo_targets` turns into ctrl
-    q, tip_pos, jac_pos, tip_axis, jac_rot = kin.now(data)
-    velocity = self._ik.joint_velocity(q, tip_pos, jac_pos, sample.tip_pos, sample.tip_vel,
-                                       tip_axis, jac_rot, self._pen_axis(sample.tip_pos))
+      # The velocity returned is the one `servo_targets` turns into that ctrl.
+      return [(p + lead * (v + half_step_s * a) + (m + (b - g)) / kp - x) / step_and_lead
+              for p, v, a, (m, b, g), x, (step_and_lead, lead, kp, _) in zip(
+                  sample.joint_pos.tolist(), sample.joint_vel.tolist(),
+                  sample.joint_acc.tolist(), self._torque(model, data, sample.joint_acc),
+                  q.tolist(), self._gains)]
+    q, tip_pos, jacobian, tip_axis = self._kinematics.now(data)
+    velocity = self._ik.tracking_velocity(q, tip_pos, jacobian, sample.tip_pos, sample.tip_vel,
+                                          tip_axis, self._pen_axis(sample.tip_pos)).tolist()
     if sample.joint_acc is None:
       return velocity
     # The joints' planned acceleration fed forward too, M qdd* / kp on the servo's target:
     # the IK's velocity alone leaves the servo to find the torque from a lag, and it overshot
     # the plan's 25 rad/s^2 by half where a hop's acceleration turned.
-    return (velocity + (0.5 * self._step_s) * sample.joint_acc
-            + self._torque(model, data, sample.joint_acc) / self._fed_gain)
+    return [v + half_step_s * a + (m + (b - g)) / fed_gain
+            for v, a, (m, b, g), (_, _, _, fed_gain) in zip(
+                velocity, sample.joint_acc.tolist(), self._torque(model, data, sample.joint_acc),
+                self._gains)]
 
   def _torque(self, model, data, joint_acc):
-    """(6,) M qdd* + c(q, dq) on the arm's joints, N m: c is the bias less the compensated gravity.
+    """M qdd* + c(q, dq) on the arm's joints, N m, c the bias less the compensated gravity: per
+    joint, the (M qdd*, bias, compensated gravity) the caller sums, M qdd* + (bias - gravity).
 
-    Into arrays kept from step to step: allocating them cost as much as the product.
+    MuJoCo's product into an array kept from step to step (allocating it cost as much as the
+    product), the rest read from views of `data` made once: six floats of each, in the
+    caller's sum of the step's terms.
     """
-    if self._accel is None or len(self._accel) != model.nv:
-      self._accel, self._product = np.zeros(model.nv), np.zeros(model.nv)
-    index = self._kinematics.dof_index
-    self._accel[index] = joint_acc
-    mujoco.mj_mulM(model, data, self._product, self._accel)
-    return self._product[index] + (data.qfrc_bias[index] - data.qfrc_gravcomp[index])
+    if data is not self._viewed:
+      index = self._kinematics.dof_index
+      product = np.zeros(model.nv)
+      # With the arm's joints the model's only ones, their accelerations are the product's
+      # vector as they are; else they are written into a vector of the model's.
+      accel = None if model.nv == len(product[index]) else np.zeros(model.nv)
+      self._views = (product, accel, accel if accel is None else accel[index], product[index],
+                     data.qfrc_bias[index], data.qfrc_gravcomp[index])
+      self._viewed = data
+    product, accel, arm_accel, arm_product, bias, gravcomp = self._views
+    if accel is None:
+      mujoco.mj_mulM(model, data, product, joint_acc)
+    else:
+      arm_accel[:] = joint_acc
+      mujoco.mj_mulM(model, data, product, accel)
+    return zip(arm_product.tolist(), bias.tolist(), gravcomp.tolist())

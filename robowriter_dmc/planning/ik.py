@@ -29,8 +29,11 @@ from scipy.linalg import lapack
 # projector, `pen_speed_limits`): J J^T's entries are of order 0.1 to 1 (m,
 # and unit axis rows), so this is exact to 1e-12 away from singularities.
 _NULL_SPACE_DAMPING = 1e-12
-# Six doubles into a (2, 3) array's memory: the normal basis, every control step.
-_PACK_NORMAL = struct.Struct("6d").pack_into
+# The normal basis into the (5, 6) row selector [I 0; 0 N] of `tracking_velocity`, every
+# control step: N is rows 3 and 4, columns 3 to 5 (the 3 zeros between them written again).
+_PACK_NORMAL = struct.Struct("3d24x3d").pack_into
+_NORMAL_OFFSET = (3 * 6 + 3) * 8
+_DPOSV = lapack.dposv
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -54,12 +57,11 @@ class DifferentialIK:
   def __post_init__(self):
     if not self.damping >= 0:
       raise ValueError(f"damping must be >= 0, got {self.damping}")
-    # lambda^2 I and the vanishing damping, for the 3-row and 5-row tasks.
-    object.__setattr__(self, "_damped_identity",
-                       {n: self.damping**2 * np.eye(n) for n in (3, 5)})
-    object.__setattr__(self, "_vanishing_identity",
-                       {n: _NULL_SPACE_DAMPING * np.eye(n) for n in (3, 5)})
-    object.__setattr__(self, "_normal", np.zeros((2, 3)))  # each step's normal basis
+    # Taken off the damped J J^T + lambda^2 I, for the 3-row and 5-row tasks: J J^T plus the
+    # vanishing damping (an ulp of J J^T's diagonal off its sum: far below that damping).
+    object.__setattr__(self, "_undamping", {
+        n: (self.damping**2 - _NULL_SPACE_DAMPING) * np.eye(n) for n in (3, 5)})
+    object.__setattr__(self, "_scratch", {})  # (rows, joints) -> `_buffers`
 
   def joint_velocity(self, q, tip_pos, jac_pos, target_pos, target_vel=None,
                      tip_axis=None, jac_rot=None, target_axis=None):
@@ -77,13 +79,26 @@ class DifferentialIK:
     Returns:
       (n,) joint velocities, rad/s.
     """
+    jacobian = jac_pos if target_axis is None else np.concatenate((jac_pos, jac_rot))
+    return self.tracking_velocity(q, tip_pos, jacobian, target_pos, target_vel, tip_axis,
+                                  target_axis)
+
+  def tracking_velocity(self, q, tip_pos, jacobian, target_pos, target_vel=None,
+                        tip_axis=None, target_axis=None):
+    """`joint_velocity` with the Jacobians stacked: (6, n), positional rows then rotational.
+
+    (Or (3, n), positional only, without an axis target.) The controller's step: MuJoCo
+    writes both Jacobians into one such array.
+    """
     # The task-space error in plain floats: a handful of numbers, each step.
     gain = self.position_gain_per_s
     (px, py, pz), (tx, ty, tz) = tip_pos.tolist(), target_pos.tolist()
     vx, vy, vz = (0.0, 0.0, 0.0) if target_vel is None else target_vel.tolist()
     error = [vx + gain * (tx - px), vy + gain * (ty - py), vz + gain * (tz - pz)]
     if target_axis is None:
-      jacobian = jac_pos
+      rows = 3
+      _, stacked, transposed = self._buffers(rows, len(q))
+      transposed[:] = jacobian[:3].T
     else:
       # Two rows, along directions normal to the pen: they span what
       # P = I - a a^T keeps, so the least-squares problem is P's, and J stays
@@ -95,18 +110,41 @@ class DifferentialIK:
       turn = (k * (ay * bz - az * by), k * (az * bx - ax * bz), k * (ax * by - ay * bx))
       error += [n0 * turn[0] + n1 * turn[1] + n2 * turn[2],
                 m0 * turn[0] + m1 * turn[1] + m2 * turn[2]]
-      normal = self._normal  # `_normal_basis(tip_axis)`, written into this step's rows
-      _PACK_NORMAL(normal, 0, *basis)
-      jacobian = np.concatenate((jac_pos, normal.dot(jac_rot)))
-    # Both inverses from J J^T: the damped one for the task, and one with a
-    # vanishing damping for the exact null-space projector I - J+ J.
-    # (`dot` rather than `@`: for these small arrays numpy's call costs more than the sums.)
-    gram = jacobian.dot(jacobian.T)
-    rows = len(gram)
+      rows = 5
+      select, stacked, transposed = self._buffers(rows, len(q))
+      _PACK_NORMAL(select, _NORMAL_OFFSET, *basis)
+      jacobian.T.dot(select.T, out=transposed)  # J^T = [J_p ; N J_r]^T
+    # Both inverses from one product: [J^T ; lambda I]'s Gram matrix is the damped
+    # J J^T + lambda^2 I, for the task; less the damping but a vanishing one, it gives
+    # the exact null-space projector I - J+ J. (`dot` rather than `@`: for these small
+    # arrays numpy's call costs more than the sums.)
+    damped = stacked.T.dot(stacked)
+    undamped = damped - self._undamping[rows]
     posture = self.posture_gain_per_s * (self.rest_pose - q)
-    task = _spd_solve(gram + self._damped_identity[rows], error)
-    null = _spd_solve(gram + self._vanishing_identity[rows], jacobian.dot(posture))
-    return (task - null).dot(jacobian) + posture  # J^T (task - null), as a row
+    # `_spd_solve`'s Cholesky solves, inline and in place (each symmetric matrix passed as
+    # its transpose, Fortran's order, so LAPACK takes it without a copy): they run every step.
+    _, task, info = _DPOSV(damped.T, error, 0, 1)
+    _, null, null_info = _DPOSV(undamped.T, posture.dot(transposed), 0, 1, 1)
+    if info or null_info:  # not positive definite, at a singularity: the matrices anew
+      damped = stacked.T.dot(stacked)
+      task = _spd_solve(damped, error)
+      null = _spd_solve(damped - self._undamping[rows], posture.dot(transposed))
+    return transposed.dot(task - null) + posture  # J^T (task - null)
+
+  def _buffers(self, rows, joints):
+    """(select, stacked, transposed) kept for a task of `rows` rows over `joints` joints.
+
+    select: (5, 6) [I 0; 0 N], N the step's normal basis (with 5 rows); stacked:
+    (joints + rows, rows) [J^T ; lambda I], and transposed: its J^T rows, a view.
+    """
+    buffers = self._scratch.get((rows, joints))
+    if buffers is None:
+      select = np.zeros((5, 6))
+      select[:3, :3] = np.eye(3)
+      stacked = np.zeros((joints + rows, rows))
+      stacked[joints:] = self.damping * np.eye(rows)
+      buffers = self._scratch[rows, joints] = select, stacked, stacked[:joints]
+    return buffers
 
 
 def _spd_solve(matrix, rhs):
@@ -117,7 +155,7 @@ def _spd_solve(matrix, rhs):
   solve. A matrix that is not positive definite (an undamped system at a
   singularity) gets the least-squares solution.
   """
-  _, solution, info = lapack.dposv(matrix, rhs)
+  _, solution, info = _DPOSV(matrix, rhs)
   if info:
     return np.linalg.lstsq(matrix, rhs, rcond=None)[0]
   return solution

@@ -55,6 +55,8 @@ _AT_REST_RAD = 2e-3
 _AT_REST_RADPS = 5e-3
 # After the plan ends, time allowed to come to rest within the time limit.
 _SETTLE_S = 2.0
+# The six servo targets, written into MuJoCo's ctrl every step.
+_PACK_CTRL = struct.Struct("6d").pack_into
 
 
 class WritingTask(composer.Task):
@@ -185,11 +187,11 @@ class WritingTask(composer.Task):
     if self._external:
       ctrl = [p + s * v for p, s, v in zip(q, self._step_and_lead, action.tolist())]
     else:
-      joint_vel = self._controller.joint_velocity(self._model, data, self._tool_sample).tolist()
+      joint_vel = self._controller.velocities(self._model, data, self._tool_sample)
       ctrl = [p + s * v for p, s, v in zip(q, self._step_and_lead, joint_vel)]
       if action is not actions.ZEROS:  # the offsets a policy adds
         ctrl = [c + a for c, a in zip(ctrl, action.tolist())]
-    data.ctrl[self._actuator_ids] = ctrl
+    _PACK_CTRL(self._ctrl, 0, *ctrl)  # into MuJoCo's ctrl, as numpy would from the list
 
   def after_step(self, physics, random_state):
     data = self._data
@@ -463,7 +465,6 @@ class WritingTask(composer.Task):
   def _bind(self, physics):
     """Caches what each step needs of a (newly compiled) physics."""
     self._kinematics = pen_kinematics.PenKinematics(physics, self._arm.joints, self._pen.tip_site)
-    self._actuator_ids = pen_kinematics.as_slice(physics.bind(self._arm.actuators).element_id)
     self._step_and_lead_s = CONTROL_TIMESTEP_S + self._arm.servo_velocity_lead_s(physics)
     self._step_and_lead = self._step_and_lead_s.tolist()
     self._controller = controller_lib.BuiltinController(
@@ -485,6 +486,10 @@ class WritingTask(composer.Task):
     kin = self._kinematics
     if not (isinstance(kin.qpos_index, slice) and isinstance(kin.dof_index, slice)):
       raise ValueError("the arm's joints must be consecutive in the model's qpos and dofs")
+    actuators = pen_kinematics.as_slice(physics.bind(self._arm.actuators).element_id)
+    if not isinstance(actuators, slice):
+      raise ValueError("the arm's actuators must be consecutive in the model's")
+    self._ctrl = data.ctrl[actuators]  # the servo targets' view
     self._joint_pos, self._joint_vel = data.qpos[kin.qpos_index], data.qvel[kin.dof_index]
     self._tip = data.site_xpos[self._tip_site_id]
     self._tip_axis = data.site_xmat[kin.site_id, 2::3]  # the pen's axis: the site's z column
