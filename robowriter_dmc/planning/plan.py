@@ -169,9 +169,9 @@ class Plan:
 
   Args:
     moves: `PathMove`s and `JointMove`s.
-    clock_s: if given, the Cartesian samples at every multiple of it are
-      computed once here, and `at` looks them up: the same numbers, read
-      instead of computed on every control step.
+    clock_s: if given, the samples at every multiple of it are computed
+      once here, and `at` looks them up: the same numbers, read instead of
+      computed on every control step.
   """
 
   def __init__(self, moves, clock_s=None):
@@ -190,10 +190,17 @@ class Plan:
                  velocity=np.zeros((ticks, 3)), cartesian=np.zeros(ticks, bool),
                  pen_down=np.zeros(ticks, bool), force=np.full(ticks, np.nan))
     joint_acc = [None] * ticks  # the Cartesian ticks' planned joint accelerations, if any
+    # What `locate` returns at each tick, made once: at the joint moves' ticks their samples
+    # (handed out, so read-only), at the Cartesian ones the table's rows (below).
+    self._tick_samples = [None] * ticks
     for tick in range(ticks):
       k, sample = self._sample(tick * clock_s)
       table["move"][tick] = k
-      if sample.tip_pos is not None:
+      if sample.tip_pos is None:
+        for values in (sample.joint_pos, sample.joint_vel, sample.joint_acc):
+          values.flags.writeable = False
+        self._tick_samples[tick] = k, sample
+      else:
         table["cartesian"][tick] = True
         table["position"][tick], table["velocity"][tick] = sample.tip_pos, sample.tip_vel
         table["pen_down"][tick] = sample.pen_down
@@ -202,8 +209,6 @@ class Plan:
           table["force"][tick] = self.moves[k].force_at(tick * clock_s - self._starts[k])
     for column in table.values():
       column.flags.writeable = False  # `locate` hands out its rows: nobody may change them
-    # What `locate` returns at each Cartesian tick, made once: the table's rows.
-    self._tick_samples = [None] * ticks
     for tick in np.flatnonzero(table["cartesian"]).tolist():
       self._tick_samples[tick] = (int(table["move"][tick]), PlanSample(
           pen_down=bool(table["pen_down"][tick]), tip_pos=table["position"][tick],
