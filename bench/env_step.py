@@ -45,7 +45,7 @@ _PROFILED_STEPS = 5000
 # What a step spends its time in: (label, [(file name's end, function), ...]), summed.
 _TASK_PARTS = (
     ("task.before_step (controller, IK)", [("tasks/writing.py", "before_step")]),
-    ("  the IK's step", [("planning/ik.py", "joint_velocity")]),
+    ("  the IK's step", [("planning/ik.py", "tracking_velocity")]),
     ("task.after_step (record, faults, plan)", [("tasks/writing.py", "after_step")]),
     ("  the plan's clock", [("tasks/plan_clock.py", "advance")]),
     ("  the record", [("tasks/ink.py", "append")]),
