@@ -120,7 +120,9 @@ class DifferentialIK:
     # arrays numpy's call costs more than the sums.)
     damped = stacked.T.dot(stacked)
     undamped = damped - self._undamping[rows]
-    posture = self.posture_gain_per_s * (self.rest_pose - q)
+    posture = self.rest_pose - q  # times K_n, in place: with the default 1 not at all (x 1.0 is x)
+    if self.posture_gain_per_s != 1.0:
+      posture *= self.posture_gain_per_s
     # `_spd_solve`'s Cholesky solves, inline and in place (each symmetric matrix passed as
     # its transpose, Fortran's order, so LAPACK takes it without a copy): they run every step.
     _, task, info = _DPOSV(damped.T, error, 0, 1)
