@@ -32,7 +32,7 @@ JOINT_SPEED_LIMIT_RADPS = 0.75 * ur5e.JOINT_SPEED_LIMIT_RADPS
 # smoothing of the profile, and its resolution.
 JOINT_MOVE_SPEED_RADPS = 0.9 * ur5e.JOINT_SPEED_LIMIT_RADPS
 JOINT_MOVE_ACCEL_RADPS2 = 0.95 * ur5e.JOINT_ACCEL_LIMIT_RADPS2
-_JOINT_SMOOTHING_S = 0.02
+_JOINT_SMOOTHING_S = 0.01
 _JOINT_MOVE_SAMPLES = 200
 # With the pen along a curved surface's normal the plan keeps the joints' acceleration this much
 # further from the limit: the arm's spin about the pen, which the controller's posture task

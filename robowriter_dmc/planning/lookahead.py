@@ -307,8 +307,9 @@ class BlendedTiming:
       across, down), 5 cm.
     travel_smoothing_m: the Gaussian's sigma that smooths a hop after its
       corners are rounded, 5 mm: continuous curvature.
-    smoothing_s: each of the two moving averages on the velocity, 15 ms:
-      jerk at most 2 a / smoothing, continuous acceleration.
+    smoothing_s: each of the two moving averages on the velocity, 10 ms:
+      jerk at most 2 a / smoothing, continuous acceleration (each move 20 ms
+      longer; docs/timing.md).
     joint_speed_radps: the joints' speed limit while writing, 0.75 pi rad/s
       (a quarter of the UR5e's kept in reserve).
     travel_joint_speed_radps: the joints' speed limit on pen-up hops,
@@ -337,7 +338,7 @@ class BlendedTiming:
   travel_accel_mps2: float = 10.0
   travel_corner_m: float = 0.05
   travel_smoothing_m: float = 0.005
-  smoothing_s: float = 0.015
+  smoothing_s: float = 0.010
   joint_speed_radps: float = 0.75 * ur5e.JOINT_SPEED_LIMIT_RADPS
   travel_joint_speed_radps: float = 0.9 * ur5e.JOINT_SPEED_LIMIT_RADPS
   joint_accel_radps2: float = 0.9 * ur5e.JOINT_ACCEL_LIMIT_RADPS2
@@ -488,13 +489,17 @@ def planned_joint_accel(law, arc, rates, over_the_tick=False):
   length is `arc`) interpolated at each tick's arc length.
 
   d2s/dt2 is the speed's slope at each tick (central), or with `over_the_tick`
-  over the tick that starts there (what the controller feeds forward; 0 on the
-  last).
+  over the tick that ends there (what the controller feeds forward; 0 on the
+  first): in the step from t the IK asks the joints for the plan's velocity
+  at t (docs/ik.md), the one they reach at the step's end, so the step changes
+  their velocity from the plan's at t - dt to it. (Fed the tick that starts at
+  t, the servo had its acceleration a step early, and overshot 22.5 rad/s^2
+  on a hop to 28.4 with 8 ms of smoothing, 23.9 with 15.)
   """
   spacing = np.maximum(np.gradient(arc), 1e-9)[:, None]
   curl = np.gradient(rates, axis=0) / spacing
   if over_the_tick:
-    along = np.append(np.diff(law.speed), 0.0) / law.clock_s
+    along = np.diff(law.speed, prepend=law.speed[0]) / law.clock_s
   else:
     along = np.gradient(law.speed, law.clock_s)
   r = np.stack([np.interp(law.s, arc, rates[:, j]) for j in range(rates.shape[1])], axis=1)

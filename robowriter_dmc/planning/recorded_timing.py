@@ -120,7 +120,7 @@ class RecordedTiming(lookahead.BlendedTiming):
   acceleration are the limits a replay keeps):
     replay_smoothing_s: each of the two moving averages on a replayed
       stroke's velocity at the recorded pace, 20 ms, not the look-ahead's
-      15 (which the strokes without times and the hops keep): they are what
+      10 (which the strokes without times and the hops keep): they are what
       smooth a tablet's jagged samples, and with less of them a replay needs
       a larger K (3.98 against 3.80 for the "Li Ang" sample, measured before
       the replayed path was smoothed too).
