@@ -49,6 +49,22 @@ class BuiltinController:
     self._gains = list(zip(step_and_lead_s.tolist(), (step_and_lead_s - step_s).tolist(),
                            stiffness.tolist(), (stiffness * step_and_lead_s).tolist()))
     self._viewed = self._views = None  # `_torque`'s MjData, and its views and scratch
+    self._sample = self._acc_before = None  # the last step's sample, and the one's before it
+
+  def reset(self):
+    """Forgets the last steps' samples: a new episode starts from rest."""
+    self._sample = self._acc_before = None
+
+  def _planned_acc_before(self, sample):
+    """The plan's joint acceleration at the step before `sample`'s, rad/s^2, or None.
+
+    Kept by the sample: asked again for the same sample (a policy called twice in a step),
+    it gives the same.
+    """
+    if sample is not self._sample:
+      self._acc_before = None if self._sample is None else self._sample.joint_acc
+      self._sample = sample
+    return self._acc_before
 
   def joint_velocity(self, model, data, sample):
     """(6,) joint velocities, rad/s, toward the plan's `sample` now.
@@ -73,6 +89,7 @@ class BuiltinController:
       # servo lagged (kv/kp) qdd* dt / 2, 1.5 mrad where the approach handed over
       # to the descent, which the IK then closed within a step (docs/ik.md).
       # The velocity returned is the one `servo_targets` turns into that ctrl.
+      self._planned_acc_before(sample)  # kept for the step after: a descent's first
       return [(p + lead * (v + half_step_s * a) + (m + (b - g)) / kp - x) / step_and_lead
               for p, v, a, (m, b, g), x, (step_and_lead, lead, kp, _) in zip(
                   sample.joint_pos.tolist(), sample.joint_vel.tolist(),
@@ -81,14 +98,21 @@ class BuiltinController:
     q, tip_pos, jacobian, tip_axis = self._kinematics.now(data)
     velocity = self._ik.tracking_velocity(q, tip_pos, jacobian, sample.tip_pos, sample.tip_vel,
                                           tip_axis, self._pen_axis(sample.tip_pos)).tolist()
+    before = self._planned_acc_before(sample)
     if sample.joint_acc is None:
       return velocity
     # The joints' planned acceleration fed forward too, M qdd* / kp on the servo's target:
     # the IK's velocity alone leaves the servo to find the torque from a lag, and it overshot
-    # the plan's 25 rad/s^2 by half where a hop's acceleration turned.
+    # the plan's 25 rad/s^2 by half where a hop's acceleration turned. The torque is the
+    # step before's: the IK asks now for the plan's velocity now, which the joints reach at
+    # the step's end, so this step's change of velocity is the one planned over the tick
+    # that ended now. Fed the tick that starts now, the torque came a step early, and the
+    # servos overshot a hop's 22.5 rad/s^2 to 28.4 with the velocity smoothed over 2 x 8 ms
+    # (docs/ik.md). The velocity is the one over the coming step, as in joint space.
+    torque_acc = sample.joint_acc if before is None else before
     return [v + half_step_s * a + (m + (b - g)) / fed_gain
             for v, a, (m, b, g), (_, _, _, fed_gain) in zip(
-                velocity, sample.joint_acc.tolist(), self._torque(model, data, sample.joint_acc),
+                velocity, sample.joint_acc.tolist(), self._torque(model, data, torque_acc),
                 self._gains)]
 
   def _torque(self, model, data, joint_acc):

@@ -489,17 +489,13 @@ def planned_joint_accel(law, arc, rates, over_the_tick=False):
   length is `arc`) interpolated at each tick's arc length.
 
   d2s/dt2 is the speed's slope at each tick (central), or with `over_the_tick`
-  over the tick that ends there (what the controller feeds forward; 0 on the
-  first): in the step from t the IK asks the joints for the plan's velocity
-  at t (docs/ik.md), the one they reach at the step's end, so the step changes
-  their velocity from the plan's at t - dt to it. (Fed the tick that starts at
-  t, the servo had its acceleration a step early, and overshot 22.5 rad/s^2
-  on a hop to 28.4 with 8 ms of smoothing, 23.9 with 15.)
+  over the tick that starts there (what the controller feeds forward; 0 on the
+  last).
   """
   spacing = np.maximum(np.gradient(arc), 1e-9)[:, None]
   curl = np.gradient(rates, axis=0) / spacing
   if over_the_tick:
-    along = np.diff(law.speed, prepend=law.speed[0]) / law.clock_s
+    along = np.append(np.diff(law.speed), 0.0) / law.clock_s
   else:
     along = np.gradient(law.speed, law.clock_s)
   r = np.stack([np.interp(law.s, arc, rates[:, j]) for j in range(rates.shape[1])], axis=1)

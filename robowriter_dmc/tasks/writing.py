@@ -173,6 +173,7 @@ class WritingTask(composer.Task):
       written_on = self._find_sheet(physics)
     self._recorder.clear()
     self._watch.reset()
+    self._controller.reset()
     self._tool.reset(written_on)
     self._done = False
     self._fault = None

@@ -50,6 +50,23 @@ def test_the_builtin_policy_writes_what_the_builtin_mode_writes(task_name):
                                 builtin_env.task.tip_record()["tip"])
 
 
+def test_the_builtin_policy_asked_twice_a_step_writes_the_same_bit_for_bit():
+  # The controller feeds the torque of the plan's acceleration a step before (docs/ik.md): a
+  # policy that asks it twice in a step (to look before it acts) must not shift that memory.
+  builtin_env, _, _ = _written("plane_text", "builtin")
+  env = robowriter_dmc.load("plane_text", task_kwargs={"text": "Hi", "controller": "external"})
+  builtin = policies.builtin(env)
+
+  def twice(timestep):
+    first = builtin(timestep)
+    np.testing.assert_array_equal(builtin(timestep), first)
+    return first
+  runner.run_episode(env, twice)
+  np.testing.assert_array_equal(env.task.tip_record()["tip"], builtin_env.task.tip_record()["tip"])
+  runner.run_episode(env, builtin)  # a second episode on it: the memory starts afresh
+  np.testing.assert_array_equal(env.task.tip_record()["tip"], builtin_env.task.tip_record()["tip"])
+
+
 @pytest.mark.parametrize("pen_kwargs", [(("pen", "brush"),), (("contact", True),)])
 def test_the_builtin_policy_presses_the_brush_and_holds_the_force_too(pen_kwargs):
   builtin_task = _written("plane_text", "builtin", None, pen_kwargs)[0].task
