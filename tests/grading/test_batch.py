@@ -212,7 +212,8 @@ def test_rows_run_on_a_dask_cluster_give_the_same_bundles(tmp_path):
   frames = iio2.get_reader(out / "good" / "plane_text.mp4").count_frames()
   report = json.loads((out / "good" / "plane_text_report.json").read_text())
   stride = round(1 / (30 * 0.002))  # control steps a frame at 30 fps
-  assert abs(frames - report["simulated_time_s"] / (stride * 0.002)) <= 1
+  # Within a frame (and the division's rounding: 6.222 s / 34 ms is 183.0000000000136).
+  assert abs(frames - report["simulated_time_s"] / (stride * 0.002)) <= 1 + 1e-9
   assert "good/plane_text.mp4" in (out / "index.html").read_text(encoding="utf-8")
 
 
