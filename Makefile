@@ -21,7 +21,9 @@ fonts: $(STAMP)
 $(STAMP): environment.txt pyproject.toml
 	bash .ci/system-packages
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --disable-pip-version-check -r environment.txt
+	# --no-compile: Python compiles a module when it is first imported (and keeps it); pip
+	# compiling all of ~1 GB of packages up front took a quarter of the set-up (84 s -> 60 s).
+	$(BIN)/pip install --quiet --disable-pip-version-check --no-compile -r environment.txt
 	$(BIN)/pip install --quiet --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 

@@ -56,7 +56,13 @@ def test_no_solution_survives_and_no_output_shows(student_dir):
 
 
 def test_the_unfilled_exercises_run_and_say_not_implemented_yet(student_dir):
-  """The imports and the exercise cells of each student notebook, run in a real kernel."""
+  """The imports and the exercise cells of each student notebook, run in a real kernel.
+
+  One kernel for them all, its namespace cleared between notebooks (`%reset -f`): a kernel of
+  its own for each cost 3 s a notebook, most of it starting up and importing the package.
+  """
+  pieces = []  # (notebook's name, its cells in the combined notebook, its checked cells)
+  combined = nbformat.v4.new_notebook()
   for path in sorted(student_dir.glob("*.ipynb")):
     pupil = nbformat.read(path, as_version=4)
     headings = [i for i, cell in enumerate(pupil.cells)
@@ -66,13 +72,19 @@ def test_the_unfilled_exercises_run_and_say_not_implemented_yet(student_dir):
     assert headings, f"{path.name} has exercises but no '## Exercises' cell"
     code = [cell for cell in pupil.cells if cell.cell_type == "code"]
     exercises = [cell for cell in pupil.cells[headings[0]:] if cell.cell_type == "code"]
-    pupil.cells = [code[0]] + exercises  # the first code cell holds the imports
-    nbclient.NotebookClient(pupil, timeout=120, kernel_name="python3").execute()
-    outputs = [o for cell in pupil.cells for o in cell.outputs]
-    assert not [o for o in outputs if o.output_type == "error"]
-    shown = "\n".join(o.get("text", "") + o.get("data", {}).get("text/plain", "") for o in outputs)
-    checked = [cell for cell in exercises if "exercises.check_" in cell.source]
-    assert checked and shown.count(checking.NOT_IMPLEMENTED) == len(checked), shown
+    cells = [nbformat.v4.new_code_cell("%reset -f"), code[0], *exercises]  # imports first
+    start = len(combined.cells)
+    combined.cells.extend(cells)
+    checked = sum("exercises.check_" in cell.source for cell in exercises)
+    pieces.append((path.name, slice(start, len(combined.cells)), checked))
+  assert pieces
+  nbclient.NotebookClient(combined, timeout=120, kernel_name="python3").execute()
+  for name, cells, checked in pieces:
+    outputs = [o for cell in combined.cells[cells] for o in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"], name
+    shown = "\n".join(o.get("text", "") + o.get("data", {}).get("text/plain", "")
+                      for o in outputs)
+    assert checked and shown.count(checking.NOT_IMPLEMENTED) == checked, (name, shown)
 
 
 def test_a_folder_without_notebooks_is_a_value_error(tmp_path):
