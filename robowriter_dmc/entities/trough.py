@@ -19,7 +19,6 @@ would cut into it. The band written in is kept to where it clears
 import math
 
 import numpy as np
-import trimesh
 
 from robowriter_dmc.entities import arena
 from robowriter_dmc.entities import bottle
@@ -145,6 +144,7 @@ def _to_world(surface):
 def wall_mesh(surface, half_length_m, inner_m):
   """The trough's wall as a closed `trimesh.Trimesh`: the lower half of a tube from `inner_m`
   to the radius plus `WALL_M` round the axis, `half_length_m` either side of the centre."""
+  import trimesh  # here, not with the package: only a trough needs it (0.8 s to import)
   outer = surface.radius_m + WALL_M
   profile = [(inner_m, -half_length_m), (outer, -half_length_m), (outer, half_length_m),
              (inner_m, half_length_m), (inner_m, -half_length_m)]
@@ -168,6 +168,7 @@ def wall_tiles(surface, half_length_m, tiles=_TILES):
   out from the radius, so the face's middle, nearest the axis, is on the
   surface and the tile stays within the wall.
   """
+  import trimesh  # as in `wall_mesh`
   edges = np.linspace(-math.pi / 2, math.pi / 2, tiles + 1)  # from the bottom, round the axis
   inner = surface.radius_m / math.cos((edges[1] - edges[0]) / 2)
   outer = surface.radius_m + WALL_M

@@ -32,7 +32,6 @@ import numpy as np
 
 from robowriter_dmc.control import pen_kinematics
 from robowriter_dmc.control import servo as controller_lib
-from robowriter_dmc.perception import sheet as sheet_lib
 from robowriter_dmc.planning import episode
 from robowriter_dmc.planning import ik as ik_lib
 from robowriter_dmc.planning import layout as layout_lib
@@ -504,6 +503,9 @@ class WritingTask(composer.Task):
     Returns:
       The surface where the sheet was found.
     """
+    # Here, not with the package: scikit-image and scipy's optimiser cost 0.4 s to import, in
+    # every process (a batch's rows, a policy's worker), and only `locate="camera"` needs them.
+    from robowriter_dmc.perception import sheet as sheet_lib
     physics.forward()
     x_min, y_min, x_max, y_max = self._prop.sheet_bounds
     height = self._surface.height_m
