@@ -21,9 +21,10 @@ fonts: $(STAMP)
 $(STAMP): environment.txt pyproject.toml
 	bash .ci/system-packages
 	$(PYTHON) -m venv $(VENV)
-	# --no-compile: Python compiles a module when it is first imported (and keeps it); pip
-	# compiling all of ~1 GB of packages up front took a quarter of the set-up (84 s -> 60 s).
-	$(BIN)/pip install --quiet --disable-pip-version-check --no-compile -r environment.txt
+	# Compiled up front (not --no-compile, 24 s quicker here): the sandboxed policies and the
+	# batch's rows cannot write their own bytecode into the venv, and recompiled what they
+	# imported in every process (make test 30 s slower).
+	$(BIN)/pip install --quiet --disable-pip-version-check -r environment.txt
 	$(BIN)/pip install --quiet --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
