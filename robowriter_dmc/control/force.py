@@ -133,12 +133,9 @@ class NormalForceController:
     mean = force_n if self._last_n is None else 0.5 * (force_n + self._last_n)
     admitted = admittance_rate_mps(mean, self.setpoint_n, self.damping_nspm, along)
     if self._seek == _PRESSING_ON:
-      # Slowing as the spring takes its share, down to the admittance's own rate, which then
-      # takes over from it at the same speed (handed over at a fifth of the seek's speed, the
-      # wrist jolted).
-      # It comes to rest at the spring's share, braking at the rate's limit: v = sqrt(2 a x)
-      # with x the travel left (a quicker stop overshot the force, stopped at once the nib
-      # bounced off).
+      # Braking at the rate's limit to rest at the spring's share, v = sqrt(2 a x) with x the
+      # travel left (stopped at once, the nib bounced off), until the admittance's own rate
+      # takes over at the same speed (handed over at a fifth of the seek's, the wrist jolted).
       to_press_m = 0.0 if spring_n is None else (_SEEK_UNTIL * held - spring_n) / self.stiffness_npm
       rate = min(self.seek_mps, (2.0 * _RATE_ACCEL_MPS2 * max(to_press_m, 0.0))**0.5)
       if rate <= admitted or to_press_m <= 0.0:
@@ -153,8 +150,6 @@ class NormalForceController:
         # pressed deeper at 0.1 m/s until the nib came free, and the arm jumped up then.
         admitted = min(admitted, 0.0)
       rate = admitted
-    elif self._seek == _NOT_SEEKING:
-      rate = 0.0
     most = _RATE_ACCEL_MPS2 * self.step_s
     rate = self._rate = min(max(rate, self._rate - most), self._rate + most)
     self._last_n = force_n
